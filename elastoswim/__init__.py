@@ -1,0 +1,30 @@
+"""elastoswim: a differentiable reduced-order model of an elastic two-sphere swimmer in Stokes flow.
+
+Closed-form asymptotic fields of one neo-Hookean sphere driven by a body force (Nasouri, Khot &
+Elfring), in two variants: ``"paper"`` (as published, printed slips mended) and ``"consistent"``
+(the corrections of our own checks). Everything is float64 JAX, and works under jit/vmap/grad.
+"""
+
+from . import constants as constants
+from ._validate import ExpansionWarning as ExpansionWarning
+from ._validate import Float64Required as Float64Required
+from .faxen import faxen as faxen
+from .faxen import faxen_deformed as faxen_deformed
+from .faxen import faxen_paper_elastic as faxen_paper_elastic
+from .faxen import faxen_rigid as faxen_rigid
+from .faxen import laplacian as laplacian
+from .fields import fluid_pressure as fluid_pressure
+from .fields import fluid_pressure_term as fluid_pressure_term
+from .fields import fluid_velocity as fluid_velocity
+from .fields import fluid_velocity_term as fluid_velocity_term
+from .fields import solid_displacement as solid_displacement
+from .fields import solid_displacement_term as solid_displacement_term
+from .fields import solid_pressure as solid_pressure
+from .fields import solid_pressure_term as solid_pressure_term
+from .fields import surface_radius as surface_radius
+from .fields import surface_shape_term as surface_shape_term
+from .sphere import aspect_ratio as aspect_ratio
+from .sphere import sphere_velocity as sphere_velocity
+
+__version__ = "0.1.0"
+VARIANTS = tuple(constants.VARIANTS)

@@ -1,0 +1,173 @@
+"""Every exact coefficient of the model, in one place, as ``fractions.Fraction``.
+
+Equation references: "paper" is ``shared/paper/elastic-two-sphere-swimmer.tex`` (section 2 is the
+single sphere, section 3 the swimmer); "NOTES" is ``shared/paper/NOTES.md`` (our own checks of the
+paper). Fields are exact ``Poly`` objects in ``R = r`` and ``C = cos(theta)``; a vector field is the
+pair ``(u_r, u_theta / sin(theta))``. Orders are powers of eps; the fluid field of order n scales as
+``f^(n+1)``, the solid field and the shape of order n as ``f^n``.
+
+Two named coefficient sets select the model variant:
+
+* ``PAPER`` - the paper exactly as printed (its numbers reproduce);
+* ``CONSISTENT`` - the corrected values of NOTES section 2 (finite-strain balance with the first
+  Piola stress). Entries not yet re-derived are ``None``; the consistent-model derivation fills them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction as Fr
+
+from ._poly import COS2, C, Poly, R, legendre_poly
+
+P1, P2, P3 = (legendre_poly(n) for n in (1, 2, 3))
+
+# --------------------------------------------------------------------------------------------
+# Fluid fields, per unit force density f (lab frame, sphere centred at the origin).
+# --------------------------------------------------------------------------------------------
+
+# Order 0: rigid sphere translating with velocity f e_z (paper, section 2 "Zeroth order").
+RIGID_VR = Fr(1, 2) * (3 / R - 1 / R**3) * C
+RIGID_VTH = -Fr(1, 4) * (3 / R + 1 / R**3)  # v_theta / sin(theta)
+RIGID_P = Fr(3, 2) * C / R**2
+
+
+@dataclass(frozen=True)
+class ShapeMode:
+    """Stokes flow forced by a unit surface mode ``r = 1 + P_l(C)`` on the rigid-sphere flow.
+
+    At order n the no-slip condition is ``v^(n) + s^(n) dv^(0)/dr = U^(n) e_z`` on r = 1 (domain
+    perturbation, paper section 2), with ``dv^(0)/dr = (3/2) f sin(theta) e_theta`` there. For
+    ``s^(n) = a_l P_l`` the response is ``a_l f`` times this field; the translation ``U`` is fixed by
+    the absence of a Stokeslet (the force is prescribed: NOTES section 2). Derived by
+    ``derivation/shape_modes.py`` (Stokes stream function); checked by autodiff in the tests.
+    """
+
+    degree: int
+    velocity_r: Poly
+    velocity_theta: Poly  # v_theta / sin(theta)
+    pressure: Poly
+    translation: Fr  # U per unit amplitude: only P0 and P2 change the drag (NOTES section 2)
+
+
+SHAPE_MODES = {
+    1: ShapeMode(
+        1,
+        Fr(3, 4) * (3 * C**2 - 1) * (R**2 - 1) / R**4,
+        -Fr(3, 2) * C / R**4,
+        Fr(3, 2) * (3 * C**2 - 1) / R**3,
+        Fr(0),
+    ),
+    2: ShapeMode(
+        2,
+        Fr(1, 10) * C * (45 * C**2 * R**2 - 45 * C**2 - 25 * R**2 + 27) / R**5,
+        Fr(1, 40) * (45 * C**2 * R**2 - 135 * C**2 - 5 * R**2 + 27) / R**5,
+        Fr(9, 4) * C * (5 * C**2 - 3) / R**4,
+        Fr(1, 5),
+    ),
+    3: ShapeMode(
+        3,
+        -Fr(3, 56) * (R**2 - 1) * (-175 * C**4 + 18 * C**2 * R**2 + 150 * C**2 - 6 * R**2 - 15) / R**6,
+        Fr(3, 28) * C * (35 * C**2 * R**2 - 70 * C**2 - 9 * R**2 + 30) / R**6,
+        -Fr(3, 28) * (-245 * C**4 + 18 * C**2 * R**2 + 210 * C**2 - 6 * R**2 - 21) / R**5,
+        Fr(0),
+    ),
+}
+
+# --------------------------------------------------------------------------------------------
+# Solid fields of the paper, exactly as printed (paper section 2), in material coordinates.
+# The paper says "reported in terms of spatial variables"; its own equations (material
+# divergence of the Cauchy stress) hold for them read as material fields (NOTES section 2).
+# --------------------------------------------------------------------------------------------
+
+SOLID_PAPER = {
+    # order: (u_r, u_theta / sin(theta), p_s), each per f^order
+    1: (
+        Fr(1, 2) * (1 - R**2) * C,  # u_r^(1)
+        Fr(1, 2) * (-1 + 2 * R**2),  # u_theta^(1)
+        -Fr(1, 2) * R * C,  # p_s^(1)
+    ),
+    2: (
+        -Fr(1, 304) * R * (23 + 27 * R**2 + (69 + 5 * R**2) * COS2),  # u_r^(2)
+        Fr(1, 304) * R * (69 + 97 * R**2) * 2 * C,  # u_theta^(2), sin(2 theta) = 2 sin C
+        Fr(1, 152) * (190 - 199 * R**2 - 27 * R**2 * COS2),  # p_s^(2)
+    ),
+    3: (
+        (7 * R**2 * (310 * R**2 - 2091) * COS2 - 5816 * R**4 + 9645 * R**2 - 30240) * C / 25536,  # eq. (ur3)
+        (7 * R**2 * (434 * R**2 + 697) * COS2 + 5284 * R**4 + 381 * R**2 + 10080) / 8512,  # eq. (ut3)
+        -R * (322 * R**2 * COS2 + 3766 * R**2 - 2991) * C / 1596,  # eq. (p3)
+    ),
+}
+
+# Body force density in the solid's scaling: F^dr/V = (9/2) eps f (NOTES section 1; the printed
+# "+ f(t)" in the O(eps) balance stands for this scaled density).
+BODY_FORCE = Fr(9, 2)
+
+# --------------------------------------------------------------------------------------------
+# Coefficient sets.
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """The coefficients that distinguish one model variant from another.
+
+    Shapes are ``s^(n) = shape[n](C) f^n``; ``U = f (1 + velocity2 f^2 eps^2 + O(eps^4))``.
+    """
+
+    name: str
+    shape: dict  # {order: Poly in C}
+    velocity2: Fr  # U_2
+    aspect2: Fr  # aspect ratio 1 - aspect2 f^2 eps^2
+    faxen_b2: Fr | None  # the paper's F_B = 1 + (1/6 + faxen_b2 eps^2 f_B^2) Lap
+    mean_velocity: Fr | None  # swimmer Ubar / (eps^3 / L^2), sinusoidal forcing
+    solid: dict  # {order: (u_r, u_theta/sin, p_s)} for the orders available
+
+
+PAPER = Coefficients(
+    name="paper",
+    shape={
+        2: -Fr(31, 304) * (1 + 3 * COS2),  # paper: s^(2) = -(31 f^2/304)(1 + 3 cos 2 theta)
+        3: -Fr(2777, 1824) * C**3,  # paper: s^(3) = -(2777 f^3/1824) cos^3 theta
+    },
+    velocity2=-Fr(31, 380),  # paper: U_2 = -31/380 (multiplies f^3; NOTES section 1)
+    aspect2=Fr(93, 152),  # paper: aspect ratio 1 - (93/152) f^2 eps^2
+    faxen_b2=Fr(31, 228),  # paper: F_B = 1 + (1/6 + 31/228 eps^2) Lap (f_B^2 added: NOTES section 3)
+    mean_velocity=Fr(24993, 136192),  # paper: Ubar = 24993/136192 eps^3/L^2
+    solid=SOLID_PAPER,
+)
+
+CONSISTENT = Coefficients(
+    name="consistent",
+    shape={
+        2: -Fr(37, 76) * P2,  # NOTES section 2 [FEM]: s^(2) = -(37/76) f^2 P2
+        # NOTES section 2: the P3 coefficient -1213/50160 is gauge invariant; in the centroid gauge
+        # (B's centroid at the origin) the shape has no P1 part.
+        3: -Fr(1213, 50160) * P3,
+    },
+    velocity2=-Fr(37, 380),  # NOTES section 2: U = f [1 - (37/380) f^2 eps^2]
+    aspect2=Fr(111, 152),  # NOTES section 2: aspect ratio 1 - (111/152) f^2 eps^2
+    faxen_b2=None,
+    mean_velocity=None,
+    # O(eps) is linear elasticity, identical in both variants; orders 2-3 await the derivation.
+    solid={1: SOLID_PAPER[1]},
+)
+
+VARIANTS = {c.name: c for c in (PAPER, CONSISTENT)}
+
+# --------------------------------------------------------------------------------------------
+# Facts about the printed paper that the tests document (NOTES sections 1-3).
+# --------------------------------------------------------------------------------------------
+
+# Far field of v^(3): r^2 v_r^(3) -> -STRESSLET3 f^4 (3 C^2 - 1) (NOTES section 1).
+STRESSLET3_PAPER = Fr(8331, 17024)
+# The paper's gauge: u^(3)(0) = -(45/38) f^3 e_z (NOTES section 2).
+CENTRE_DISPLACEMENT3_PAPER = -Fr(45, 38)
+# s^(3) of the paper's own fields with the material-to-spatial angle shift kept (NOTES section 2).
+SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT = -C * (1661 * C**2 + 1116) / 1824
+# The correct Piola balance with the paper's fields leaves (15/4) f^2 (x, y, 0) at O(eps^2).
+PIOLA_RESIDUAL2_PAPER = Fr(15, 4)
+# Faxen law of r = 1 + delta P2 (NOTES section 3): U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v.
+FAXEN_SPHERE = Fr(1, 6)
+FAXEN_P2_LAPLACIAN = -Fr(1, 6)
+FAXEN_P2_AXIAL = Fr(1, 2)

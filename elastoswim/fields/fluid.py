@@ -1,0 +1,88 @@
+"""Fluid velocity and pressure of each order, in the lab frame (sphere centred at the origin).
+
+Order 0 is the rigid sphere; order 1 vanishes (``U_1 = 0``, paper section 2); orders 2 and 3 are
+the Stokes flows forced by the shapes ``s^(2)``, ``s^(3)`` through the perturbed no-slip condition,
+built from the exact shape-mode responses of ``constants.SHAPE_MODES``. For variant "paper" this
+reproduces the printed ``v^(2)``, ``v^(3)`` exactly and mends the printed pressures (NOTES section 1:
+the sign in ``p^(2)`` and the power ``r^-3`` in ``p^(3)``), which the tests check.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import jax.numpy as jnp
+
+from .. import _poly
+from .._validate import check_eps, check_finite, check_order, check_points, require_float64, variant_coefficients
+from ..constants import RIGID_P, RIGID_VR, RIGID_VTH, SHAPE_MODES, Poly
+
+
+@lru_cache(maxsize=None)
+def _order_polys(variant: str, n: int) -> tuple[Poly, Poly, Poly]:
+    """Exact ``(v_r, v_theta/sin, p)`` of order n per ``f^(n+1)``."""
+    if n == 0:
+        return RIGID_VR, RIGID_VTH, RIGID_P
+    zero = Poly()
+    if n == 1:
+        return zero, zero, zero
+    vr, vth, p = zero, zero, zero
+    for degree, amplitude in variant_coefficients(variant).shape[n].legendre().items():
+        mode = SHAPE_MODES[degree]
+        vr = vr + amplitude * mode.velocity_r
+        vth = vth + amplitude * mode.velocity_theta
+        p = p + amplitude * mode.pressure
+    return vr, vth, p
+
+
+@lru_cache(maxsize=None)
+def _velocity_terms(variant: str, n: int):
+    vr, vth, _ = _order_polys(variant, n)
+    return _poly.vector_terms(vr, vth)
+
+
+@lru_cache(maxsize=None)
+def _pressure_terms(variant: str, n: int):
+    return _poly.scalar_terms(_order_polys(variant, n)[2])
+
+
+def _prepare(x, f, where):
+    require_float64(x, f, where=where)
+    x = check_points(x, inside=False, what=where)
+    return x, check_finite(f, "f")
+
+
+def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
+    """Order-n coefficient ``v^(n)`` of the fluid velocity (units of U_ch).
+
+    x: points, shape (..., 3), |x| >= 1 (sphere radius R0 = 1). f: force density (scalar).
+    Returns shape (..., 3).
+    """
+    check_order(n)
+    variant_coefficients(variant)
+    x, f = _prepare(x, f, "fluid_velocity_term")
+    return f ** (n + 1) * _poly.evaluate_vector(*_velocity_terms(variant, n), x)
+
+
+def fluid_pressure_term(x, f, n: int, *, variant: str = "paper"):
+    """Order-n coefficient ``p_f^(n)`` of the fluid pressure (units of eta_f U_ch / R0); shape (...)."""
+    check_order(n)
+    variant_coefficients(variant)
+    x, f = _prepare(x, f, "fluid_pressure_term")
+    return f ** (n + 1) * _poly.evaluate(_pressure_terms(variant, n), x)
+
+
+def fluid_velocity(x, f, eps, *, variant: str = "paper", order: int = 3):
+    """Fluid velocity ``sum_{n <= order} eps^n v^(n)(x)``; x shape (..., 3), returns (..., 3)."""
+    check_order(order)
+    require_float64(eps, where="fluid_velocity")
+    eps = check_eps(eps)
+    return sum(eps**n * fluid_velocity_term(x, f, n, variant=variant) for n in range(order + 1))
+
+
+def fluid_pressure(x, f, eps, *, variant: str = "paper", order: int = 3):
+    """Fluid pressure ``sum_{n <= order} eps^n p_f^(n)(x)``; x shape (..., 3), returns (...)."""
+    check_order(order)
+    require_float64(eps, where="fluid_pressure")
+    eps = check_eps(eps)
+    return sum(eps**n * fluid_pressure_term(x, f, n, variant=variant) for n in range(order + 1))
