@@ -1,0 +1,62 @@
+"""Faxen operators: exact on uniform, linear and quadratic flows; Rotne-Prager on the axis."""
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import elastoswim as es
+from elastoswim import constants as c
+
+X0 = jnp.array([0.3, -0.2, 4.0])
+
+
+def test_uniform_and_linear_flows_are_returned_unchanged():
+    a = jnp.array([0.1, -0.4, 0.7])
+    B = jnp.array([[0.2, 0.1, -0.3], [0.5, -0.1, 0.2], [0.0, 0.4, -0.1]])
+    for flow in (lambda x: a, lambda x: a + B @ x):
+        for coeff in (1 / 6, 0.37):
+            np.testing.assert_allclose(es.faxen(flow, X0, coeff), flow(X0), rtol=1e-15, atol=1e-15)
+
+
+def test_quadratic_flow_picks_up_the_laplacian():
+    flow = lambda x: jnp.array([-x[0] * x[2], -x[1] * x[2], x[2] ** 2])  # noqa: E731  (Lap = 2 e_z)
+    np.testing.assert_allclose(es.faxen(flow, X0, 0.25), flow(X0) + 0.25 * jnp.array([0.0, 0.0, 2.0]), rtol=1e-15)
+    np.testing.assert_allclose(es.laplacian(flow, X0), jnp.array([0.0, 0.0, 2.0]), atol=1e-15)
+
+
+@pytest.mark.parametrize("L", [2.5, 4.0, 10.0, 31.0])
+def test_rigid_first_reflection_is_rotne_prager(L):
+    """A rigid sphere with force f moves its neighbour at ``f (3/(2L) - 1/L^3)`` (NOTES section 4)."""
+    f = 0.8
+    flow = lambda x: es.fluid_velocity_term(x, f, 0)  # noqa: E731
+    velocity = es.faxen_rigid(flow, jnp.array([0.0, 0.0, L]))
+    np.testing.assert_allclose(velocity, [0.0, 0.0, f * (3 / (2 * L) - 1 / L**3)], rtol=1e-14, atol=1e-16)
+
+
+def test_deformed_law_reduces_to_the_sphere():
+    flow = lambda x: es.fluid_velocity_term(x, 1.0, 0)  # noqa: E731
+    x0 = jnp.array([0.0, 0.0, 3.0])
+    assert es.faxen_deformed(flow, x0, 0.0) == pytest.approx(float(es.faxen_rigid(flow, x0)[2]), rel=1e-15)
+
+
+def test_deformed_law_on_an_axisymmetric_quadratic_flow():
+    # u = (-x z/2, -y z/2, z^2 - (x^2 + y^2)/2): divergence-free, Lap u_z = 0, d_zz u_z = 2.
+    flow = lambda x: jnp.array([-x[0] * x[2], -x[1] * x[2], x[2] ** 2 - (x[0] ** 2 + x[1] ** 2) / 2])  # noqa
+    x0 = jnp.array([0.0, 0.0, 1.5])
+    for delta in (0.0, 0.1, -0.2):
+        assert es.faxen_deformed(flow, x0, delta) == pytest.approx(1.5**2 + delta, rel=1e-14)
+
+
+def test_paper_elastic_coefficient_carries_the_force_squared():
+    flow = lambda x: es.fluid_velocity_term(x, 1.0, 0)  # noqa: E731
+    x0 = jnp.array([0.0, 0.0, 3.0])
+    eps = 0.2
+    for f_b in (0.5, -0.5):
+        expected = es.faxen(flow, x0, 1 / 6 + 31 / 228 * eps**2 * f_b**2)
+        np.testing.assert_allclose(es.faxen_paper_elastic(flow, x0, f_b, eps), expected, rtol=1e-15)
+
+
+def test_paper_faxen_coefficient_follows_from_neither_shape_term():
+    """NOTES section 3: 31/228 is neither -delta/6 nor delta/2 per (eps f)^2 of the paper's P2 shape."""
+    delta = c.PAPER.shape[2].legendre()[2]
+    assert c.PAPER.faxen_b2 not in (c.FAXEN_P2_LAPLACIAN * delta, c.FAXEN_P2_AXIAL * delta)
