@@ -8,6 +8,9 @@ Elfring), in two variants: ``"paper"`` (as published, printed slips mended) and 
 from . import constants as constants
 from ._validate import ExpansionWarning as ExpansionWarning
 from ._validate import Float64Required as Float64Required
+from .cycle import METHODS as METHODS
+from .cycle import mean_velocity as mean_velocity
+from .cycle import mean_velocity_grad as mean_velocity_grad
 from .faxen import faxen as faxen
 from .faxen import faxen_deformed as faxen_deformed
 from .faxen import faxen_paper_elastic as faxen_paper_elastic
@@ -23,8 +26,16 @@ from .fields import solid_pressure as solid_pressure
 from .fields import solid_pressure_term as solid_pressure_term
 from .fields import surface_radius as surface_radius
 from .fields import surface_shape_term as surface_shape_term
+from .forcing import Fourier as Fourier
+from .forcing import Periodic as Periodic
+from .forcing import Sinusoid as Sinusoid
 from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
+from .swimmer import SwimmerConfig as SwimmerConfig
+from .swimmer import SwimmerParams as SwimmerParams
+from .swimmer import Trajectory as Trajectory
+from .swimmer import simulate as simulate
+from .swimmer import sphere_velocities as sphere_velocities
 
 __version__ = "0.1.0"
 VARIANTS = tuple(constants.VARIANTS)

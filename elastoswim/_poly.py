@@ -98,6 +98,27 @@ class Poly:
             out[(0, n)] = out.get((0, n), 0) + v * radius**m
         return Poly(out)
 
+    def laplacian(self) -> "Poly":
+        """Scalar Laplacian of an axisymmetric field, exactly.
+
+        ``Lap(r^m C^n) = r^(m-2) [(m(m+1) - n(n+1)) C^n + n(n-1) C^(n-2)]`` (spherical coordinates).
+        """
+        out: dict[tuple[int, int], Fraction] = {}
+        for (m, n), v in self.terms.items():
+            for key, factor in (((m - 2, n), m * (m + 1) - n * (n + 1)), ((m - 2, n - 2), n * (n - 1))):
+                if factor:
+                    out[key] = out.get(key, 0) + v * factor
+        return Poly(out)
+
+    def on_axis(self, side: int) -> dict[int, Fraction]:
+        """Restrict to the symmetry axis ``C = side`` (+1 or -1): ``{power of r: coefficient}``."""
+        if side not in (1, -1):
+            raise ValueError("side must be +1 or -1")
+        out: dict[int, Fraction] = {}
+        for (m, n), v in self.terms.items():
+            out[m] = out.get(m, 0) + v * side**n
+        return {m: v for m, v in out.items() if v != 0}
+
     def legendre(self) -> dict[int, Fraction]:
         """Legendre coefficients ``{l: a_l}`` of a polynomial in C alone."""
         if any(m for m, _ in self.terms):
@@ -157,6 +178,11 @@ def vector_terms(radial: Poly, polar_over_sin: Poly) -> tuple[CartesianTerms, Ca
     alpha = _to_rz(radial + polar_over_sin * C, shift=-1)
     beta = _to_rz(-polar_over_sin)
     return alpha, beta
+
+
+def axial_component(radial: Poly, polar_over_sin: Poly) -> Poly:
+    """``u_z = C u_r - (1 - C^2) u_theta/sin(theta)`` of an axisymmetric vector field, as a Poly."""
+    return C * radial - (1 - C**2) * polar_over_sin
 
 
 def is_regular(terms: CartesianTerms) -> bool:

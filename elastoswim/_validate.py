@@ -12,6 +12,7 @@ import warnings
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .constants import VARIANTS, Coefficients
 
@@ -42,6 +43,12 @@ def require_float64(*values, where: str) -> None:
         dtype = jnp.result_type(value)
         if jnp.issubdtype(dtype, jnp.inexact) and jnp.finfo(dtype).bits < 64:
             raise Float64Required(f"{where}: got a {dtype} input. {_X64_HELP}")
+
+
+def as_float64(value, where: str):
+    """``value`` as a float64 array; ``Float64Required`` if x64 is off or ``value`` is a narrower float."""
+    require_float64(value, where=where)
+    return jnp.asarray(value, dtype=jnp.float64)
 
 
 def variant_coefficients(variant: str) -> Coefficients:
@@ -82,19 +89,24 @@ def check_points(x, *, inside: bool, what: str):
     return eqx.error_if(x, jnp.any(bad), msg)
 
 
+def _expansion_message(size: float, order: int, where: str) -> str | None:
+    estimate = size ** (order + 1)
+    if estimate <= EXPANSION_WARN:
+        return None
+    return (
+        f"{where}: eps*|f| = {size:.3g} is large for an expansion truncated at O(eps^{order}); "
+        f"the first neglected term is estimated at ~{estimate:.1e} relative to the leading one."
+    )
+
+
 def warn_expansion(f, eps, order: int, where: str) -> None:
     """Warn (for concrete inputs only) when the eps-expansion truncated at ``order`` is doubtful."""
     if isinstance(f, jax.core.Tracer) or isinstance(eps, jax.core.Tracer):
         return  # traced values cannot be inspected; only eager calls warn
-    size = float(jnp.max(jnp.abs(jnp.asarray(f)))) * float(jnp.max(jnp.asarray(eps)))
-    estimate = size ** (order + 1)
-    if estimate > EXPANSION_WARN:
-        warnings.warn(
-            f"{where}: eps*|f| = {size:.3g} is large for an expansion truncated at O(eps^{order}); "
-            f"the first neglected term is estimated at ~{estimate:.1e} relative to the leading one.",
-            ExpansionWarning,
-            stacklevel=3,
-        )
+    size = float(np.max(np.abs(np.asarray(f)))) * float(np.max(np.asarray(eps)))
+    message = _expansion_message(size, order, where)
+    if message:
+        warnings.warn(message, ExpansionWarning, stacklevel=3)
 
 
 class ExpansionWarning(UserWarning):

@@ -19,7 +19,7 @@ from ..constants import RIGID_P, RIGID_VR, RIGID_VTH, SHAPE_MODES, Poly
 
 
 @lru_cache(maxsize=None)
-def _order_polys(variant: str, n: int) -> tuple[Poly, Poly, Poly]:
+def order_polys(variant: str, n: int) -> tuple[Poly, Poly, Poly]:
     """Exact ``(v_r, v_theta/sin, p)`` of order n per ``f^(n+1)``."""
     if n == 0:
         return RIGID_VR, RIGID_VTH, RIGID_P
@@ -37,13 +37,13 @@ def _order_polys(variant: str, n: int) -> tuple[Poly, Poly, Poly]:
 
 @lru_cache(maxsize=None)
 def _velocity_terms(variant: str, n: int):
-    vr, vth, _ = _order_polys(variant, n)
+    vr, vth, _ = order_polys(variant, n)
     return _poly.vector_terms(vr, vth)
 
 
 @lru_cache(maxsize=None)
 def _pressure_terms(variant: str, n: int):
-    return _poly.scalar_terms(_order_polys(variant, n)[2])
+    return _poly.scalar_terms(order_polys(variant, n)[2])
 
 
 def _prepare(x, f, where):

@@ -1,0 +1,47 @@
+"""Exact axial forms of the fields the swimmer needs: ``v_z`` and ``Lap v_z`` on the symmetry axis.
+
+The swimmer's spheres sit on the axis, so its right-hand side needs each field and its Laplacian only
+at points ``r e_z`` or ``-r e_z``. Both are exact Laurent polynomials in r, built here once from the
+stored fields (``_poly.Poly.laplacian`` and ``Poly.on_axis``), so the hot path is a handful of powers
+of L instead of nested autodiff of a 3-D field (JAX-NOTES: ~25x faster). The tests check them against
+``faxen.laplacian`` of the full fields.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from fractions import Fraction
+
+import jax.numpy as jnp
+
+from . import _poly
+from .fields.fluid import order_polys
+
+
+@dataclass(frozen=True)
+class AxialField:
+    """``v_z = sum value[m] r^m`` and ``Lap v_z = sum laplacian[m] r^m`` on one side of the axis, per ``f^(n+1)``."""
+
+    value: tuple[tuple[int, Fraction], ...]
+    laplacian: tuple[tuple[int, Fraction], ...]
+
+
+@lru_cache(maxsize=None)
+def axial_field(variant: str, n: int, side: int) -> AxialField:
+    """Order-n fluid field of a sphere at the origin, on the axis at ``C = side`` (+1 ahead, -1 behind)."""
+    vr, vth, _ = order_polys(variant, n)
+    uz = _poly.axial_component(vr, vth)
+    return AxialField(tuple(sorted(uz.on_axis(side).items())), tuple(sorted(uz.laplacian().on_axis(side).items())))
+
+
+def _laurent(terms, r):
+    out = jnp.zeros_like(r)
+    for m, c in terms:
+        out = out + float(c) * r**m
+    return out
+
+
+def faxen_on_axis(field: AxialField, r, faxen_coeff):
+    """``v_z + c Lap v_z`` of ``field`` at distance r (array) along its side of the axis."""
+    return _laurent(field.value, r) + faxen_coeff * _laurent(field.laplacian, r)

@@ -1,0 +1,134 @@
+"""The swimmer's cycle-mean velocity ``Ubar`` three ways, and its sensitivities.
+
+- ``"closed"``: the far-field (slowest power of 1/L of every field), small-stroke limit, in terms of
+  the forcing's moments: the instantaneous velocity is a polynomial ``sum_k c_k(L, eps) f^k``, so
+  ``Ubar = sum_k c_k <f^k>``. In variant "paper" this is
+  ``Ubar = (31/760) eps^2 <f^3> + (8331/17024) eps^3 <f^4> / L^2 + (terms of <f^3> decaying in L)``:
+  the first term is B's own drift (its mobility falls as ``U_2 eps^2 f^2``), zero for the sinusoid and
+  any forcing with ``f(t + tau/2) = -f(t)``; for the sinusoid ``<f^4> = 3/8`` gives the paper's
+  ``24993/136192 eps^3/L^2``.
+- ``"quadrature"``: ``<(U_A + U_B)/2>`` over one period at fixed L, of the full first-reflection
+  velocities (or of their far-field limit, ``config.far_field``), by the trapezoidal rule.
+- ``"ode"``: the net midpoint displacement over ``config.cycles`` periods of the ODE (finite stroke).
+
+Ubar is signed along e_z: positive when the swimmer moves to +z (towards B in the paper's layout).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache, partial
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+
+from ._validate import require_float64, warn_expansion
+from .forcing import Fourier, Sinusoid, cycle_mean
+from .swimmer import CONTACT, Monomials, SwimmerConfig, SwimmerParams, _solve, sphere_velocities, velocity_monomials
+
+METHODS = ("closed", "quadrature", "ode")
+# The instantaneous swimming velocity is a polynomial of degree <= 4 in f (order 3: eps^3 f_B^4).
+MOMENTS = 4
+
+
+def quadrature_points(params: SwimmerParams, config: SwimmerConfig) -> int:
+    """Points per period: enough to be exact for the degree-4 trigonometric integrands of a Fourier forcing."""
+    if isinstance(params.forcing, Fourier):
+        return max(config.quadrature_points, 4 * params.forcing.harmonics + 1)
+    return config.quadrature_points
+
+
+def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
+    """Error if the leading-order stroke ``L(t) = L - 2 s int_0^t f`` reaches contact."""
+    forcing = params.forcing
+    t = jnp.arange(quadrature_points(params, config)) * (forcing.period / quadrature_points(params, config))
+    stroke = jax.vmap(forcing.integral)(t)
+    return eqx.error_if(
+        params.L, jnp.min(params.L - 2 * config.orientation * stroke) <= CONTACT,
+        "the stroke brings the spheres into contact (min L(t) <= 2 at leading order): increase L or nu, "
+        "or lower the amplitude",
+    )
+
+
+def _swimming_velocity(f, separation, eps, config):
+    u_a, u_b = sphere_velocities(f, separation, eps, config)
+    return (u_a + u_b) / 2
+
+
+@lru_cache(maxsize=None)
+def closed_form_monomials(config: SwimmerConfig) -> Monomials:
+    """Exact far-field ``Ubar = sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``)."""
+    table_a, table_b = velocity_monomials(config.replace(far_field=True))
+    midpoint = {key: (table_a.get(key, 0) + table_b.get(key, 0)) / 2 for key in table_a.keys() | table_b.keys()}
+    return {key: c for key, c in midpoint.items() if c != 0}
+
+
+def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
+    """``<f^k>`` over a period, k = 0..4 (exact for Fourier forcing: trigonometric polynomials)."""
+    forcing = params.forcing
+    if isinstance(forcing, Sinusoid):  # <sin^k> = 1, 0, 1/2, 0, 3/8: odd moments exactly zero
+        return forcing.amplitude ** jnp.arange(MOMENTS + 1) * jnp.array([1.0, 0.0, 0.5, 0.0, 0.375])
+    powers = jnp.arange(MOMENTS + 1)
+    return cycle_mean(lambda t: forcing(t) ** powers, forcing.period, quadrature_points(params, config))
+
+
+def _closed(params, config):
+    moments = forcing_moments(params, config)
+    return sum(
+        float(c) * params.eps**n * moments[k] * params.L**m for (n, k, m), c in sorted(closed_form_monomials(config).items())
+    )
+
+
+def _quadrature(params, config):
+    forcing = params.forcing
+    velocity = lambda t: _swimming_velocity(forcing(t), params.L, params.eps, config)  # noqa: E731
+    return cycle_mean(velocity, forcing.period, quadrature_points(params, config))
+
+
+def _ode(params, config):
+    ts, ys = _solve(params, config)
+    return (ys[-1, 0] - ys[0, 0]) / ts[-1]
+
+
+@partial(jax.jit, static_argnames=("method", "config"))
+def _mean_velocity(params, method, config):
+    params = params.validate()
+    if method != "ode":
+        params = SwimmerParams(params.eps, _check_stroke(params, config), params.forcing)
+    return {"closed": _closed, "quadrature": _quadrature, "ode": _ode}[method](params, config)
+
+
+def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()):
+    """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``METHODS``.
+
+    jit-compiled once per (method, config, shapes); new parameter values reuse the compiled program.
+    Works under ``jax.jit``, ``jax.vmap`` and ``jax.grad`` (reverse mode; for forward mode through the
+    ODE use ``config.adjoint = "forward"`` or ``mean_velocity_grad(..., mode="forward")``).
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if not isinstance(config, SwimmerConfig):
+        raise TypeError("config must be a SwimmerConfig")
+    if not isinstance(params, SwimmerParams):
+        raise TypeError("params must be a SwimmerParams")
+    require_float64(params.eps, params.L, *jax.tree.leaves(params.forcing), where="mean_velocity")
+    leaves = [params.eps, *jax.tree.leaves(params.forcing)]
+    if not any(isinstance(x, jax.core.Tracer) for x in leaves):  # only eager calls can warn
+        warn_expansion(params.forcing.peak(), params.eps, config.order, "mean_velocity")
+    return _mean_velocity(params, method, config)
+
+
+def mean_velocity_grad(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig(),
+                       *, mode: str = "forward"):
+    """``(Ubar, dUbar/dparams)``, the gradient a ``SwimmerParams`` of the same shape.
+
+    ``mode="forward"`` (jacfwd; with ``diffrax.ForwardMode`` through the ODE) is cheaper for the
+    handful of scalars (eps, L, nu); ``mode="reverse"`` (``RecursiveCheckpointAdjoint``) for many
+    forcing coefficients.
+    """
+    if mode == "forward":
+        fn = lambda p: mean_velocity(p, method, config.replace(adjoint="forward"))  # noqa: E731
+        return fn(params), jax.jacfwd(fn)(params)
+    if mode == "reverse":
+        return jax.value_and_grad(lambda p: mean_velocity(p, method, config))(params)
+    raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")

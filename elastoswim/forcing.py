@@ -1,0 +1,176 @@
+"""Periodic forcing profiles ``f(t)``: the force density on sphere A, ``F_A/V = (9/2) eps f(t) e_z``.
+
+Each profile is an immutable pytree whose numbers are arrays (so ``jax.grad`` and ``optax`` act on
+them and sweeps do not recompile). Every profile has a period and is zero-mean: a force with a
+non-zero mean would drive the spheres steadily apart or together, and no stroke would repeat.
+Time is in units of R0/U_ch, so ``f`` is also sphere A's isolated velocity.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ._validate import as_float64, check_finite, require_float64
+
+# A callable's periodicity and zero mean are checked at this many points of one period; both must
+# hold to this fraction of max|f| (round-off in a user's formula, not a modelling tolerance).
+PERIODIC_CHECK_POINTS = 64
+PERIODIC_TOLERANCE = 1e-9
+# The sampled mean of a smooth zero-mean f is zero to round-off; a discontinuous one (a square wave)
+# carries the trapezoidal error of its jumps, so the mean check is looser.
+MEAN_TOLERANCE = 1e-6
+
+
+def _check_frequency(nu):
+    return eqx.error_if(nu, ~(nu > 0) | ~jnp.isfinite(nu), "forcing frequency nu must be finite and > 0")
+
+
+class Sinusoid(eqx.Module):
+    """The paper's forcing ``f(t) = amplitude * sin(nu t)``."""
+
+    nu: jax.Array
+    amplitude: jax.Array
+
+    def __init__(self, nu=1.0, amplitude=1.0):
+        self.nu = as_float64(nu, "Sinusoid.nu")
+        self.amplitude = as_float64(amplitude, "Sinusoid.amplitude")
+
+    @property
+    def period(self):
+        return 2 * jnp.pi / self.nu
+
+    def __call__(self, t):
+        return self.amplitude * jnp.sin(self.nu * t)
+
+    def integral(self, t):
+        """``int_0^t f``."""
+        return self.amplitude * (1 - jnp.cos(self.nu * t)) / self.nu
+
+    def peak(self):
+        """``max |f|`` (host value, for warnings)."""
+        return float(np.abs(self.amplitude))
+
+    def validate(self) -> "Sinusoid":
+        return Sinusoid(_check_frequency(self.nu), check_finite(self.amplitude, "Sinusoid.amplitude"))
+
+
+class Fourier(eqx.Module):
+    """Zero-mean Fourier series ``f(t) = sum_{k=1}^K cos_k cos(k nu t) + sin_k sin(k nu t)``.
+
+    ``cos``, ``sin``: arrays of shape (K,). ``Fourier.from_sinusoid(nu, K)`` starts from the paper's forcing.
+    """
+
+    nu: jax.Array
+    cos: jax.Array
+    sin: jax.Array
+
+    def __init__(self, nu, cos, sin):
+        self.nu = as_float64(nu, "Fourier.nu")
+        self.cos = as_float64(cos, "Fourier.cos")
+        self.sin = as_float64(sin, "Fourier.sin")
+        if self.cos.ndim < 1 or self.cos.shape != self.sin.shape:
+            raise ValueError(f"Fourier.cos and Fourier.sin must have the same shape (K,), got {self.cos.shape}, {self.sin.shape}")
+
+    @staticmethod
+    def from_sinusoid(nu, harmonics: int, amplitude=1.0) -> "Fourier":
+        sin = jnp.zeros(harmonics).at[0].set(amplitude)
+        return Fourier(nu, jnp.zeros(harmonics), sin)
+
+    @property
+    def harmonics(self) -> int:
+        return self.cos.shape[-1]
+
+    @property
+    def period(self):
+        return 2 * jnp.pi / self.nu
+
+    def _phases(self, t):
+        """``k nu t`` with shape ``t.shape + (K,)``, and ``k nu`` (K,)."""
+        t = jnp.asarray(t)
+        k_nu = jnp.arange(1, self.harmonics + 1, dtype=self.cos.dtype) * self.nu
+        return t[..., None] * k_nu.reshape((1,) * t.ndim + (-1,)), k_nu
+
+    def __call__(self, t):
+        phase, _ = self._phases(t)
+        return jnp.cos(phase) @ self.cos + jnp.sin(phase) @ self.sin
+
+    def integral(self, t):
+        """``int_0^t f``."""
+        phase, k_nu = self._phases(t)
+        return jnp.sin(phase) @ (self.cos / k_nu) + (1 - jnp.cos(phase)) @ (self.sin / k_nu)
+
+    def peak(self):
+        """``max |f|`` on a fine grid of one period (host value, for warnings)."""
+        phase = np.linspace(0.0, 2 * np.pi, 8 * self.harmonics + 65)[:, None] * np.arange(1, self.harmonics + 1)
+        return float(np.max(np.abs(np.cos(phase) @ np.asarray(self.cos) + np.sin(phase) @ np.asarray(self.sin))))
+
+    def validate(self) -> "Fourier":
+        return Fourier(_check_frequency(self.nu), check_finite(self.cos, "Fourier.cos"), check_finite(self.sin, "Fourier.sin"))
+
+
+class Periodic(eqx.Module):
+    """Any periodic, zero-mean callable ``fn(t)`` with period ``2 pi / nu`` (for experiments).
+
+    ``fn`` is static (part of the compiled program); ``nu`` is an array. Periodicity, zero mean and
+    finiteness are checked (inside jit too) at ``PERIODIC_CHECK_POINTS`` points of a period.
+    """
+
+    fn: Callable = eqx.field(static=True)
+    nu: jax.Array
+
+    def __init__(self, fn, nu):
+        if not callable(fn):
+            raise TypeError("Periodic needs a callable fn(t)")
+        self.fn = fn
+        self.nu = as_float64(nu, "Periodic.nu")
+
+    @property
+    def period(self):
+        return 2 * jnp.pi / self.nu
+
+    def __call__(self, t):
+        return self.fn(t)
+
+    def integral(self, t, points: int = 256):
+        """``int_0^t f`` by the trapezoidal rule on ``points`` intervals (t a scalar)."""
+        s = jnp.linspace(0.0, 1.0, points + 1) * t
+        values = jax.vmap(self.fn)(s)
+        return jnp.sum((values[1:] + values[:-1]) / 2) * t / points
+
+    def peak(self):
+        """``max |f|`` at ``PERIODIC_CHECK_POINTS`` points of one period (host value, for warnings)."""
+        t = np.arange(PERIODIC_CHECK_POINTS) * (2 * np.pi / float(self.nu)) / PERIODIC_CHECK_POINTS
+        return float(np.max(np.abs(np.asarray(jax.vmap(self.fn)(jnp.asarray(t))))))
+
+    def validate(self) -> "Periodic":
+        nu = _check_frequency(self.nu)
+        t = jnp.arange(PERIODIC_CHECK_POINTS) * (2 * jnp.pi / nu) / PERIODIC_CHECK_POINTS
+        values = jax.vmap(self.fn)(t)
+        shifted = jax.vmap(self.fn)(t + 2 * jnp.pi / nu)
+        require_float64(values, where="Periodic forcing")
+        scale = jnp.max(jnp.abs(values)) + jnp.finfo(values.dtype).tiny
+        nu = eqx.error_if(nu, ~jnp.all(jnp.isfinite(values) & jnp.isfinite(shifted)), "forcing f(t) must be finite")
+        nu = eqx.error_if(
+            nu, jnp.max(jnp.abs(shifted - values)) > PERIODIC_TOLERANCE * scale,
+            "forcing f(t) is not periodic with period 2 pi / nu",
+        )
+        nu = eqx.error_if(
+            nu, jnp.abs(jnp.mean(values)) > MEAN_TOLERANCE * scale,
+            "forcing f(t) must have zero mean over a period (a mean force drives the spheres apart or together)",
+        )
+        return Periodic(self.fn, nu)
+
+
+Forcing = Sinusoid | Fourier | Periodic
+
+
+def cycle_mean(fn, period, points: int):
+    """``(1/period) int_0^period fn(t) dt`` by the ``points``-point trapezoidal rule (exact for
+    trigonometric polynomials of degree < points; spectrally accurate for smooth periodic fn)."""
+    t = jnp.arange(points) * (period / points)
+    return jnp.mean(jax.vmap(fn)(t), axis=0)

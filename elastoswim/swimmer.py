@@ -1,0 +1,250 @@
+"""The two-sphere swimmer: parameters, configuration, first-reflection velocities, and the ODE.
+
+Rigid sphere A and elastic sphere B (unit radii) on the z axis, ``z_B = z_A + s L`` with ``s = +1``
+(A behind B, the paper's layout) or ``s = -1`` (mirrored). Forces ``F_A/V = -F_B/V = (9/2) eps f(t) e_z``,
+so ``f_A = f``, ``f_B = -f`` are the spheres' isolated rigid velocities (units of U_ch; time in R0/U_ch).
+
+Variant "paper" is the paper's first reflection (section 3), exactly:
+``U_A = f_A + F_A[v_B](x_A)`` with B's field of orders 0, 2, 3 and ``F_A = 1 + (1/6) Lap``;
+``U_B = f_B (1 + U_2 eps^2 f_B^2) + F_B[v_A](x_B)`` with A's rigid field and
+``F_B = 1 + (1/6 + (31/228) eps^2 f_B^2) Lap`` (f_B^2 restored, NOTES section 3). B is not deformed by
+A's flow (the paper neglects it; NOTES section 4 shows it is the leading effect).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from fractions import Fraction
+from functools import lru_cache
+
+import diffrax
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+
+from ._validate import as_float64, check_eps, require_float64, variant_coefficients
+from .axial import axial_field
+from .constants import FAXEN_SPHERE
+from .forcing import Fourier, Periodic, Sinusoid
+
+SOLVERS = {
+    "tsit5": diffrax.Tsit5,
+    "dopri5": diffrax.Dopri5,
+    "dopri8": diffrax.Dopri8,
+    "heun": diffrax.Heun,
+    "kvaerno5": diffrax.Kvaerno5,
+}
+ADJOINTS = {
+    "recursive": diffrax.RecursiveCheckpointAdjoint,  # reverse mode, the recommended default
+    "forward": diffrax.ForwardMode,  # forward mode: jvp / jacfwd, cheaper for a few parameters
+    "direct": diffrax.DirectAdjoint,  # both modes and higher derivatives, at a memory cost
+}
+# The swimmer's two spheres of radius 1 touch at L = 2.
+CONTACT = 2.0
+
+
+class SwimmerParams(eqx.Module):
+    """Everything a sweep or gradient may change, as arrays: ``eps``, rest separation ``L`` (centre
+    to centre, units of R0, at t = 0) and the ``forcing`` profile."""
+
+    eps: jax.Array
+    L: jax.Array
+    forcing: Sinusoid | Fourier | Periodic
+
+    def __init__(self, eps=0.1, L=10.0, forcing=None):
+        self.eps = as_float64(eps, "SwimmerParams.eps")
+        self.L = as_float64(L, "SwimmerParams.L")
+        self.forcing = Sinusoid() if forcing is None else forcing
+        if not isinstance(self.forcing, (Sinusoid, Fourier, Periodic)):
+            raise TypeError("forcing must be a Sinusoid, Fourier or Periodic profile")
+
+    def validate(self) -> "SwimmerParams":
+        """The same parameters, with errors (raised under jit too) for eps < 0, L <= 2, bad forcing."""
+        L = eqx.error_if(self.L, ~(self.L > CONTACT) | ~jnp.isfinite(self.L),
+                         "L must be finite and > 2: spheres of radius 1 overlap at L <= 2")
+        return SwimmerParams(check_eps(self.eps), L, self.forcing.validate())
+
+
+@dataclass(frozen=True)
+class SwimmerConfig:
+    """What changes the compiled program (static). Defaults reproduce the paper's recipe.
+
+    variant: "paper" (only one so far). order: truncation of B's field and self-velocity (0-3).
+    faxen: include the Faxen Laplacian corrections. far_field: keep only the slowest-decaying power
+    of 1/L of each field (the limit in which the closed forms are exact). orientation: +1 (A behind B)
+    or -1 (mirrored). solver/rtol/atol/step/steps_per_cycle/max_steps/adjoint: diffrax settings
+    ("adaptive" PID steps or "constant" steps). cycles: forcing periods per ODE run.
+    saves_per_cycle: trajectory samples per period. quadrature_points: trapezoidal points per period.
+    """
+
+    variant: str = "paper"
+    order: int = 3
+    faxen: bool = True
+    far_field: bool = False
+    orientation: int = 1
+    solver: str = "tsit5"
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    step: str = "adaptive"
+    steps_per_cycle: int = 256
+    max_steps: int = 100_000
+    adjoint: str = "recursive"
+    cycles: int = 1
+    saves_per_cycle: int = 64
+    quadrature_points: int = 64
+
+    def __post_init__(self):
+        variant_coefficients(self.variant)
+        if self.variant != "paper":
+            raise NotImplementedError(
+                f"the swimmer in variant {self.variant!r} needs the complete coupling (issue 7); use variant='paper'"
+            )
+        checks = {
+            "order must be an integer in 0..3": isinstance(self.order, int) and 0 <= self.order <= 3,
+            "orientation must be +1 or -1": self.orientation in (1, -1),
+            f"solver must be one of {sorted(SOLVERS)}": self.solver in SOLVERS,
+            f"adjoint must be one of {sorted(ADJOINTS)}": self.adjoint in ADJOINTS,
+            "step must be 'adaptive' or 'constant'": self.step in ("adaptive", "constant"),
+            "rtol and atol must be > 0": self.rtol > 0 and self.atol > 0,
+            "cycles, steps_per_cycle, saves_per_cycle, quadrature_points and max_steps must be >= 1": min(
+                self.cycles, self.steps_per_cycle, self.saves_per_cycle, self.quadrature_points, self.max_steps
+            ) >= 1,
+        }
+        for message, ok in checks.items():
+            if not ok:
+                raise ValueError(f"SwimmerConfig: {message}")
+
+    def replace(self, **changes) -> "SwimmerConfig":
+        return replace(self, **changes)
+
+
+# A velocity is stored exactly as {(n, k, m): c}, meaning sum c eps^n f^k L^m with f = f_A = -f_B.
+Monomials = dict[tuple[int, int, int], Fraction]
+
+
+def _add(table: Monomials, n: int, k: int, laurent, scale) -> None:
+    for m, c in laurent:
+        table[(n, k, m)] = table.get((n, k, m), 0) + scale * c
+
+
+def _far_field(table: Monomials) -> Monomials:
+    """Keep, for each (n, k), only the slowest-decaying power of L."""
+    top: dict[tuple[int, int], int] = {}
+    for n, k, m in table:
+        top[(n, k)] = max(m, top.get((n, k), m))
+    return {key: c for key, c in table.items() if key[2] == top[key[:2]]}
+
+
+@lru_cache(maxsize=None)
+def velocity_monomials(config: "SwimmerConfig") -> tuple[Monomials, Monomials]:
+    """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L.
+
+    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``. Interactions: A in B's field of
+    orders 0, 2, 3 with ``F_A = 1 + (1/6) Lap``; B in A's rigid field with
+    ``F_B = 1 + (1/6 + (31/228) eps^2 f_B^2) Lap``. ``config.far_field`` keeps only the slowest power of
+    1/L of each interaction monomial.
+    """
+    s = config.orientation
+    coefficients = variant_coefficients(config.variant)
+    elastic = config.order >= 2
+    faxen = FAXEN_SPHERE if config.faxen else 0
+    self_a: Monomials = {(0, 1, 0): Fraction(1)}
+    self_b: Monomials = {(0, 1, 0): Fraction(-1)}
+    if elastic:
+        self_b[(2, 3, 0)] = -coefficients.velocity2  # f_B^3 = -f^3
+    on_a: Monomials = {}
+    for n in (0, 2, 3):
+        if n <= config.order:
+            field = axial_field(config.variant, n, -s)  # A sits at C = -s in B's frame
+            sign = (-1) ** (n + 1)  # f_B^(n+1)
+            _add(on_a, n, n + 1, field.value, sign)
+            _add(on_a, n, n + 1, field.laplacian, sign * faxen)
+    on_b: Monomials = {}
+    field = axial_field(config.variant, 0, s)  # B sits at C = +s in A's frame
+    _add(on_b, 0, 1, field.value, 1)
+    _add(on_b, 0, 1, field.laplacian, faxen)
+    if elastic and config.faxen:
+        _add(on_b, 2, 3, field.laplacian, coefficients.faxen_b2)  # f_A f_B^2 = f^3
+    if config.far_field:
+        on_a, on_b = _far_field(on_a), _far_field(on_b)
+    merge = lambda a, b: {k: a.get(k, 0) + b.get(k, 0) for k in a.keys() | b.keys()}  # noqa: E731
+    return merge(self_a, on_a), merge(self_b, on_b)
+
+
+def evaluate_monomials(table: Monomials, f, separation, eps):
+    """``sum c eps^n f^k L^m`` (arrays broadcast)."""
+    out = jnp.zeros(jnp.broadcast_shapes(jnp.shape(f), jnp.shape(separation), jnp.shape(eps)), dtype=jnp.result_type(f, separation, eps))
+    for (n, k, m), c in sorted(table.items()):
+        if c:
+            out = out + float(c) * eps**n * f**k * separation**m
+    return out
+
+
+def sphere_velocities(f, separation, eps, config: "SwimmerConfig"):
+    """Axial velocities ``(U_A, U_B)`` for force density ``f = f_A = -f_B`` at separation L (arrays)."""
+    table_a, table_b = velocity_monomials(config)
+    return evaluate_monomials(table_a, f, separation, eps), evaluate_monomials(table_b, f, separation, eps)
+
+
+class Trajectory(eqx.Module):
+    """An ODE run. ``ts`` (N,); ``z_a``, ``z_b`` (N,) absolute positions (A starts at 0);
+    ``separation`` (N,) = L(t); ``cycle_displacement`` (cycles,) net midpoint displacement of each period;
+    ``cycle_separation_change`` (cycles,) change of L over each period (force actuation drifts)."""
+
+    ts: jax.Array
+    z_a: jax.Array
+    z_b: jax.Array
+    separation: jax.Array
+    cycle_displacement: jax.Array
+    cycle_separation_change: jax.Array
+
+
+def _solve(params: SwimmerParams, config: SwimmerConfig):
+    eps, rest, forcing = params.eps, params.L, params.forcing
+    s = config.orientation
+
+    def rhs(t, y, args):
+        _, d_separation = y
+        u_a, u_b = sphere_velocities(forcing(t), rest + d_separation, eps, config)
+        # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
+        # error control acts on the drift itself, not on the stroke.
+        return jnp.stack([(u_a + u_b) / 2, s * (u_b - u_a)])
+
+    period = forcing.period
+    t1 = config.cycles * period
+    ts = jnp.linspace(0.0, 1.0, config.cycles * config.saves_per_cycle + 1) * t1
+    if config.step == "adaptive":
+        controller, dt0 = diffrax.PIDController(rtol=config.rtol, atol=config.atol), period / 64
+    else:
+        controller, dt0 = diffrax.ConstantStepSize(), period / config.steps_per_cycle
+    solution = diffrax.diffeqsolve(
+        diffrax.ODETerm(rhs), SOLVERS[config.solver](), 0.0, t1, dt0, jnp.zeros(2, dtype=eps.dtype),
+        saveat=diffrax.SaveAt(ts=ts), stepsize_controller=controller, max_steps=config.max_steps,
+        adjoint=ADJOINTS[config.adjoint](), throw=False,
+    )
+    ys = eqx.error_if(
+        solution.ys, solution.result != diffrax.RESULTS.successful,
+        f"the ODE solver failed (most often: it exhausted its step budget, max_steps={config.max_steps}); "
+        "raise SwimmerConfig.max_steps, loosen rtol/atol, or use fewer cycles",
+    )
+    separation = rest + ys[:, 1]
+    ys = eqx.error_if(ys, jnp.min(separation) <= CONTACT,
+                      "the stroke brings the spheres into contact (min L(t) <= 2): increase L or nu, or lower the amplitude")
+    return ts, ys
+
+
+def simulate(params: SwimmerParams, config: SwimmerConfig = SwimmerConfig()) -> Trajectory:
+    """Integrate the sphere positions over ``config.cycles`` forcing periods from rest separation L."""
+    require_float64(params.eps, params.L, where="simulate")
+    ts, ys = _solve(params.validate(), config)
+    midpoint, separation = ys[:, 0], params.L + ys[:, 1]
+    s = config.orientation
+    ends = slice(None, None, config.saves_per_cycle)
+    return Trajectory(
+        ts=ts,
+        z_a=midpoint - s * separation / 2 + s * params.L / 2,
+        z_b=midpoint + s * separation / 2 + s * params.L / 2,
+        separation=separation,
+        cycle_displacement=jnp.diff(midpoint[ends]),
+        cycle_separation_change=jnp.diff(separation[ends]),
+    )

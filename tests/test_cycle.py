@@ -1,0 +1,198 @@
+"""Cycle-mean velocity: closed form, quadrature and ODE agree where they must, at the fitted rates."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import elastoswim as es
+from elastoswim.constants import PAPER, STRESSLET3_PAPER
+
+C = es.SwimmerConfig
+
+
+def params(eps=0.1, L=10.0, nu=10.0, forcing=None):
+    return es.SwimmerParams(eps=eps, L=L, forcing=forcing if forcing is not None else es.Sinusoid(nu=nu))
+
+
+def random_fourier(rng, nu=10.0, harmonics=4, scale=0.4):
+    return es.Fourier(nu, rng.normal(size=harmonics) * scale, rng.normal(size=harmonics) * scale)
+
+
+def slope(x, y):
+    return np.polyfit(np.log(x), np.log(np.abs(y)), 1)[0]
+
+
+def test_closed_form_is_the_papers_number():
+    for eps, L in [(0.1, 10.0), (0.05, 25.0)]:
+        expected = float(PAPER.mean_velocity) * eps**3 / L**2
+        np.testing.assert_allclose(es.mean_velocity(params(eps, L), "closed"), expected, rtol=1e-14)
+
+
+def test_closed_form_general_forcing(rng):
+    """Ubar = (31/760) eps^2 <f^3> (1 + 5/L^3) + (8331/17024) eps^3 <f^4> / L^2 in variant "paper".
+
+    31/760 = -U_2/2: B's own drift, its mobility falling as U_2 eps^2 f_B^2. 31/152 = (1/2)(31/38 - 31/76):
+    A in B's v^(2) (axial far field -(31/38)/r^3) and B's Faxen correction (31/228) Lap of A's Stokeslet
+    (-3/L^3). Moments of the Fourier series checked on a fine grid.
+    """
+    forcing = random_fourier(rng)
+    t = np.linspace(0, float(forcing.period), 4001)[:-1]
+    f = np.asarray(forcing(jnp.asarray(t)))
+    eps, L = 0.1, 10.0
+    expected = (31 / 760 + 31 / 152 / L**3) * eps**2 * np.mean(f**3) + float(STRESSLET3_PAPER) * np.mean(f**4) * eps**3 / L**2
+    assert abs(np.mean(f**3)) > 1e-3  # a forcing that exercises the <f^3> term
+    np.testing.assert_allclose(es.mean_velocity(params(eps, L, forcing=forcing), "closed"), expected, rtol=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["sinusoid", "fourier"])
+def test_closed_form_equals_far_field_quadrature(kind, rng):
+    p = params(forcing=random_fourier(rng) if kind == "fourier" else None)
+    closed = es.mean_velocity(p, "closed")
+    quadrature = es.mean_velocity(p, "quadrature", C(far_field=True))
+    # The same far-field model, by moments and by the trapezoidal rule (exact for trigonometric
+    # polynomials). Terms odd in f of size 3/(2L) average to zero only to round-off, ~1e-17 absolute.
+    np.testing.assert_allclose(quadrature, closed, rtol=1e-11)
+
+
+def test_full_quadrature_approaches_closed_form_as_inverse_L_squared():
+    Ls = np.array([10.0, 20.0, 40.0, 80.0])
+    rel = [float(es.mean_velocity(params(L=L), "quadrature") / es.mean_velocity(params(L=L), "closed")) - 1 for L in Ls]
+    # NOTES section 4: the full fields carry relative corrections O(1/L^2).
+    assert abs(slope(Ls, rel) + 2) < 0.05
+
+
+def test_ode_approaches_quadrature_as_the_stroke_shrinks():
+    nus = np.array([20.0, 40.0, 80.0, 160.0])
+    rel = [float(es.mean_velocity(params(nu=nu), "ode") / es.mean_velocity(params(nu=nu), "quadrature")) - 1 for nu in nus]
+    stroke = 2 / nus / 10.0
+    # Finite stroke changes <f^4 / L(t)^2> at first order in (2/nu)/L.
+    assert abs(slope(stroke, rel) - 1) < 0.05
+    assert abs(rel[-1]) < 5e-3
+
+
+def test_ode_converges_at_the_solvers_order():
+    p = params()
+    reference = es.mean_velocity(p, "ode", C(solver="dopri8", rtol=1e-13, atol=1e-16))
+    steps = np.array([8, 16, 32])
+    errors = [float(es.mean_velocity(p, "ode", C(step="constant", steps_per_cycle=int(n))) - reference) for n in steps]
+    # Tsit5 is fifth order; the periodic forcing lets a little more show (slope about -6).
+    assert -7.0 < slope(steps, errors) < -4.5
+
+
+def test_ode_converges_with_tolerance():
+    p = params()
+    reference = es.mean_velocity(p, "ode", C(solver="dopri8", rtol=1e-13, atol=1e-16))
+    errors = [abs(float(es.mean_velocity(p, "ode", C(rtol=rt, atol=rt / 100)) / reference) - 1) for rt in (1e-6, 1e-8, 1e-10)]
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 1e-6
+
+
+@pytest.mark.parametrize("kind", ["sinusoid", "fourier"])
+def test_scallop_theorem_for_rigid_spheres(kind, rng):
+    """eps = 0: two rigid spheres; no net displacement per cycle, relative to the stroke."""
+    p = params(eps=0.0, forcing=random_fourier(rng) if kind == "fourier" else None)
+    trajectory = es.simulate(p, C(cycles=2))
+    stroke = float(jnp.max(trajectory.separation) - jnp.min(trajectory.separation))
+    assert stroke > 0.05
+    assert float(jnp.max(jnp.abs(trajectory.cycle_displacement))) <= 1e-13 * stroke
+
+
+def test_time_reversible_shape_gives_no_swimming():
+    """Truncated at O(eps^2) B's shape is fore-aft symmetric and the velocities odd in f; a forcing odd
+    about half period (f(tau - t) = -f(t)) then retraces the same path: zero net displacement."""
+    p = params(eps=0.2)
+    trajectory = es.simulate(p, C(order=2, rtol=1e-12, atol=1e-14))
+    assert abs(float(trajectory.cycle_displacement[0])) < 1e-12 * 0.4
+    assert abs(float(es.mean_velocity(p, "ode", C(order=3)))) > 1e-6  # while order 3 swims
+
+
+@pytest.mark.parametrize("method", es.METHODS)
+def test_mirror_image_swims_the_other_way(method):
+    """Mirroring z -> -z maps A behind B with forcing f to A ahead of B with forcing -f."""
+    p = params()
+    mirrored = params(forcing=es.Sinusoid(nu=10.0, amplitude=-1.0))
+    u = es.mean_velocity(p, method)
+    u_mirror = es.mean_velocity(mirrored, method, C(orientation=-1))
+    assert float(u) > 0  # towards the elastic sphere B, at +z
+    np.testing.assert_allclose(u_mirror, -u, rtol=1e-9)
+
+
+@pytest.mark.parametrize("method", ["closed", "quadrature"])
+def test_paper_mean_velocity_is_even_in_f(method, rng):
+    """Even in f for forcings with <f^3> = 0: here odd harmonics only, f(t + tau/2) = -f(t)."""
+    forcing = random_fourier(rng, harmonics=5)
+    odd = jnp.array([1.0, 0.0, 1.0, 0.0, 1.0])
+    forcing = es.Fourier(forcing.nu, forcing.cos * odd, forcing.sin * odd)
+    flipped = es.Fourier(forcing.nu, -forcing.cos, -forcing.sin)
+    np.testing.assert_allclose(
+        es.mean_velocity(params(forcing=flipped), method), es.mean_velocity(params(forcing=forcing), method), rtol=1e-12
+    )
+
+
+def test_odd_part_in_f_is_the_self_drift(rng):
+    """For <f^3> != 0, Ubar(f) - Ubar(-f) = 2 (31/760) eps^2 <f^3> (1 + 5/L^3): B's drift under a lopsided force."""
+    forcing = random_fourier(rng)
+    flipped = es.Fourier(forcing.nu, -forcing.cos, -forcing.sin)
+    f3 = float(es.cycle.forcing_moments(params(forcing=forcing), C())[3])
+    expected = 2 * (31 / 760) * 0.01 * f3 * (1 + 5 / 10.0**3)
+    for method, rtol in (("closed", 1e-10), ("quadrature", 1e-3)):  # full fields: + O(1/L^5) terms
+        odd = es.mean_velocity(params(forcing=forcing), method) - es.mean_velocity(params(forcing=flipped), method)
+        np.testing.assert_allclose(odd, expected, rtol=rtol)
+
+
+def test_paper_ode_mean_velocity_even_in_f_at_small_stroke():
+    u = es.mean_velocity(params(nu=200.0), "ode")
+    u_flipped = es.mean_velocity(params(forcing=es.Sinusoid(200.0, -1.0)), "ode")
+    # f -> -f starts the stroke outwards instead of inwards: they differ at O(stroke / L) = 1e-3.
+    np.testing.assert_allclose(u_flipped, u, rtol=4e-3)
+
+
+def test_closed_form_sensitivities_exact():
+    p = params()
+    u, grad = es.mean_velocity_grad(p, "closed", mode="reverse")
+    np.testing.assert_allclose(grad.eps, 3 * u / p.eps, rtol=1e-13)
+    np.testing.assert_allclose(grad.L, -2 * u / p.L, rtol=1e-13)
+
+
+def test_ode_gradients_match_finite_differences_and_modes_agree():
+    p = params()
+    _, forward = es.mean_velocity_grad(p, "ode", mode="forward")
+    _, reverse = es.mean_velocity_grad(p, "ode", mode="reverse")
+    for name in ("eps", "L"):
+        np.testing.assert_allclose(getattr(forward, name), getattr(reverse, name), rtol=1e-9)
+    for name, h in (("eps", 1e-4), ("L", 1e-3)):
+        up = es.mean_velocity(params(**{name: getattr(p, name) + h}), "ode", C(rtol=1e-12, atol=1e-15))
+        down = es.mean_velocity(params(**{name: getattr(p, name) - h}), "ode", C(rtol=1e-12, atol=1e-15))
+        np.testing.assert_allclose(getattr(forward, name), (up - down) / (2 * h), rtol=1e-6)
+    np.testing.assert_allclose(forward.forcing.nu, reverse.forcing.nu, rtol=1e-9)
+
+
+def test_gradient_with_respect_to_fourier_coefficients(rng):
+    forcing = random_fourier(rng, nu=10.0, harmonics=3, scale=0.3)
+    p = params(forcing=forcing)
+    _, grad = es.mean_velocity_grad(p, "quadrature", mode="reverse")
+    h = 1e-5
+    for k in range(3):
+        def at(delta):
+            f = es.Fourier(forcing.nu, forcing.cos, forcing.sin.at[k].add(delta))
+            return float(es.mean_velocity(params(forcing=f), "quadrature"))
+        np.testing.assert_allclose(grad.forcing.sin[k], (at(h) - at(-h)) / (2 * h), rtol=1e-6)
+
+
+@pytest.mark.parametrize("method", es.METHODS)
+def test_vmap_equals_loop(method):
+    eps = jnp.array([0.05, 0.1, 0.15])
+    Ls = jnp.array([8.0, 10.0, 14.0])
+    batched = jax.vmap(lambda e, L: es.mean_velocity(es.SwimmerParams(e, L, es.Sinusoid(10.0)), method))(eps, Ls)
+    loop = [es.mean_velocity(params(float(e), float(L)), method) for e, L in zip(eps, Ls)]
+    np.testing.assert_allclose(batched, loop, rtol=1e-10)
+
+
+def test_new_values_do_not_recompile():
+    from elastoswim.cycle import _mean_velocity
+
+    es.mean_velocity(params(0.1, 10.0), "ode")
+    before = _mean_velocity._cache_size()
+    es.mean_velocity(params(0.12, 11.0, 12.0), "ode")
+    es.mean_velocity(params(0.07, 9.0, 8.0), "ode")
+    assert _mean_velocity._cache_size() == before
