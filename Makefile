@@ -17,13 +17,13 @@ $(STAMP): pyproject.toml
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
+EXPERIMENTS := $(filter-out experiments/_%,$(sort $(wildcard experiments/*.py)))
+
 reproduce: $(STAMP)
-	$(BIN)/python experiments/deformed_shape.py --out $(OUT)
-	$(BIN)/python experiments/flow_field.py --out $(OUT)
+	@for script in $(EXPERIMENTS); do echo "== $$script"; $(BIN)/python $$script --out $(OUT) || exit 1; done
 
 reproduce-quick: $(STAMP)
-	$(BIN)/python experiments/deformed_shape.py --quick --out $(OUT)
-	$(BIN)/python experiments/flow_field.py --quick --out $(OUT)
+	@for script in $(EXPERIMENTS); do echo "== $$script"; $(BIN)/python $$script --quick --out $(OUT) || exit 1; done
 
 derive: $(STAMP)
 	$(BIN)/python derivation/shape_modes.py

@@ -91,7 +91,7 @@ def check_points(x, *, inside: bool, what: str):
 
 def _expansion_message(size: float, order: int, where: str) -> str | None:
     estimate = size ** (order + 1)
-    if estimate <= EXPANSION_WARN:
+    if not estimate > EXPANSION_WARN:  # also NaN: non-finite input gets its own error
         return None
     return (
         f"{where}: eps*|f| = {size:.3g} is large for an expansion truncated at O(eps^{order}); "
