@@ -91,10 +91,15 @@ def to_poly(expr) -> Poly:
     return Poly(terms)
 
 
+def derive_rigid():
+    """Sympy ``(v_r, v_theta/sin, p)`` of the rigid unit sphere moving at e_z."""
+    v_r, v_th, _ = solve_flow(lambda U: C, lambda U: sp.Integer(-1), 2, unknown_translation=False)
+    return v_r, v_th, pressure(v_r, v_th, 2)
+
+
 def derive():
     """Return ``{"rigid": (v_r, v_th, p), l: (v_r, v_th, p, U)}`` as exact Polys."""
-    v_r, v_th, _ = solve_flow(lambda U: C, lambda U: sp.Integer(-1), 2, unknown_translation=False)
-    fields = {"rigid": (to_poly(v_r), to_poly(v_th), to_poly(pressure(v_r, v_th, 2)))}
+    fields = {"rigid": tuple(to_poly(e) for e in derive_rigid())}
     for degree in (1, 2, 3):
         v_r, v_th, U = solve_flow(
             lambda U: U * C,

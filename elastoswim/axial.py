@@ -27,12 +27,17 @@ class AxialField:
     laplacian: tuple[tuple[int, Fraction], ...]
 
 
+def axial_of(vr: _poly.Poly, vth: _poly.Poly, side: int) -> AxialField:
+    """Any axisymmetric field ``(v_r, v_theta/sin)`` on the axis at ``C = side``."""
+    uz = _poly.axial_component(vr, vth)
+    return AxialField(tuple(sorted(uz.on_axis(side).items())), tuple(sorted(uz.laplacian().on_axis(side).items())))
+
+
 @lru_cache(maxsize=None)
 def axial_field(variant: str, n: int, side: int) -> AxialField:
     """Order-n fluid field of a sphere at the origin, on the axis at ``C = side`` (+1 ahead, -1 behind)."""
     vr, vth, _ = order_polys(variant, n)
-    uz = _poly.axial_component(vr, vth)
-    return AxialField(tuple(sorted(uz.on_axis(side).items())), tuple(sorted(uz.laplacian().on_axis(side).items())))
+    return axial_of(vr, vth, side)
 
 
 def _laurent(terms, r):

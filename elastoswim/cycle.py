@@ -50,8 +50,8 @@ def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
     )
 
 
-def _swimming_velocity(f, separation, eps, config):
-    u_a, u_b = sphere_velocities(f, separation, eps, config)
+def _swimming_velocity(f, separation, eps, config, rate=0.0):
+    u_a, u_b = sphere_velocities(f, separation, eps, config, rate)
     return (u_a + u_b) / 2
 
 
@@ -81,7 +81,7 @@ def _closed(params, config):
 
 def _quadrature(params, config):
     forcing = params.forcing
-    velocity = lambda t: _swimming_velocity(forcing(t), params.L, params.eps, config)  # noqa: E731
+    velocity = lambda t: _swimming_velocity(forcing(t), params.L, params.eps, config, forcing.derivative(t))  # noqa: E731
     return cycle_mean(velocity, forcing.period, quadrature_points(params, config))
 
 

@@ -51,6 +51,10 @@ class Sinusoid(eqx.Module):
         """``int_0^t f``."""
         return self.amplitude * (1 - jnp.cos(self.nu * t)) / self.nu
 
+    def derivative(self, t):
+        """``df/dt``."""
+        return self.amplitude * self.nu * jnp.cos(self.nu * t)
+
     def peak(self):
         """``max |f|`` (host value, for warnings)."""
         return float(np.abs(self.amplitude))
@@ -104,6 +108,11 @@ class Fourier(eqx.Module):
         phase, k_nu = self._phases(t)
         return jnp.sin(phase) @ (self.cos / k_nu) + (1 - jnp.cos(phase)) @ (self.sin / k_nu)
 
+    def derivative(self, t):
+        """``df/dt``."""
+        phase, k_nu = self._phases(t)
+        return jnp.cos(phase) @ (self.sin * k_nu) - jnp.sin(phase) @ (self.cos * k_nu)
+
     def peak(self):
         """``max |f|`` on a fine grid of one period (host value, for warnings)."""
         phase = np.linspace(0.0, 2 * np.pi, 8 * self.harmonics + 65)[:, None] * np.arange(1, self.harmonics + 1)
@@ -135,6 +144,10 @@ class Periodic(eqx.Module):
 
     def __call__(self, t):
         return self.fn(t)
+
+    def derivative(self, t):
+        """``df/dt`` by forward-mode autodiff of ``fn``."""
+        return jax.jvp(self.fn, (t,), (jnp.ones_like(t),))[1]
 
     def integral(self, t, points: int = 256):
         """``int_0^t f`` by the trapezoidal rule on ``points`` intervals (t a scalar)."""

@@ -9,6 +9,16 @@ Variant "paper" is the paper's first reflection (section 3), exactly:
 ``U_B = f_B (1 + U_2 eps^2 f_B^2) + F_B[v_A](x_B)`` with A's rigid field and
 ``F_B = 1 + (1/6 + (31/228) eps^2 f_B^2) Lap`` (f_B^2 restored, NOTES section 3). B is not deformed by
 A's flow (the paper neglects it; NOTES section 4 shows it is the leading effect).
+
+Variant "consistent" completes the first reflection (issue 7; coefficients from ``derivation/``):
+B's own fields from the corrected solid problem (``U_2 = -37/380``, ``s^(2) = -(37/76) f^2 P2``,
+``s^(3) = -(1213/50160) f^3 P3`` with B's centroid as its position); B's Faxen law is that of its P2
+shape, ``U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v``; and three couplings the paper drops,
+each switchable: ``deformation`` (B's P2 shape ``delta_2 = eps f_A (-(15/4)/L^2 + (105/19)/L^4)`` in A's
+flow: its mobility ``f_B delta_2/5``, its Faxen law, and its flow at A), ``strain`` (the translation
+``G_n a_n E_zz`` of B's odd shape modes in A's strain, the reciprocal partner of their stresslet at A)
+and ``sliding`` (B's surface slips at ``eps (df_B/dt)/2 sin(theta) e_theta``: a squirmer moving at
+``eps (df_B/dt)/3`` with a potential-dipole field at A).
 """
 
 from __future__ import annotations
@@ -23,8 +33,18 @@ import jax
 import jax.numpy as jnp
 
 from ._validate import as_float64, check_eps, require_float64, variant_coefficients
-from .axial import axial_field
-from .constants import FAXEN_SPHERE
+from .axial import axial_field, axial_of
+from .constants import (
+    AMBIENT_SHAPE2,
+    CONSISTENT,
+    FAXEN_SPHERE,
+    PAPER,
+    SHAPE_MODES,
+    SQUIRMER_TRANSLATION,
+    SQUIRMER_VR,
+    SQUIRMER_VTH,
+    STRAIN_TRANSLATION,
+)
 from .forcing import Fourier, Periodic, Sinusoid
 
 SOLVERS = {
@@ -69,9 +89,11 @@ class SwimmerParams(eqx.Module):
 class SwimmerConfig:
     """What changes the compiled program (static). Defaults reproduce the paper's recipe.
 
-    variant: "paper" (only one so far). order: truncation of B's field and self-velocity (0-3).
+    variant: "paper" or "consistent". order: truncation in eps of B's fields and couplings (0-3).
     faxen: include the Faxen Laplacian corrections. far_field: keep only the slowest-decaying power
-    of 1/L of each field (the limit in which the closed forms are exact). orientation: +1 (A behind B)
+    of 1/L of each coupling term (the limit in which the closed forms are exact). deformation, strain,
+    sliding: the couplings of variant "consistent" (see the module docstring; ignored by "paper").
+    orientation: +1 (A behind B)
     or -1 (mirrored). solver/rtol/atol/step/steps_per_cycle/max_steps/adjoint: diffrax settings
     ("adaptive" PID steps or "constant" steps). cycles: forcing periods per ODE run.
     saves_per_cycle: trajectory samples per period. quadrature_points: trapezoidal points per period.
@@ -81,6 +103,9 @@ class SwimmerConfig:
     order: int = 3
     faxen: bool = True
     far_field: bool = False
+    deformation: bool = True
+    strain: bool = True
+    sliding: bool = True
     orientation: int = 1
     solver: str = "tsit5"
     rtol: float = 1e-10
@@ -95,10 +120,6 @@ class SwimmerConfig:
 
     def __post_init__(self):
         variant_coefficients(self.variant)
-        if self.variant != "paper":
-            raise NotImplementedError(
-                f"the swimmer in variant {self.variant!r} needs the complete coupling (issue 7); use variant='paper'"
-            )
         checks = {
             "order must be an integer in 0..3": isinstance(self.order, int) and 0 <= self.order <= 3,
             "orientation must be +1 or -1": self.orientation in (1, -1),
@@ -127,48 +148,134 @@ def _add(table: Monomials, n: int, k: int, laurent, scale) -> None:
         table[(n, k, m)] = table.get((n, k, m), 0) + scale * c
 
 
-def _far_field(table: Monomials) -> Monomials:
-    """Keep, for each (n, k), only the slowest-decaying power of L."""
+def _far_field(*tables: Monomials) -> tuple[Monomials, ...]:
+    """Keep, for each (n, k), only the slowest-decaying power of L over all the tables together
+    (so a term of one sphere is never kept while its partner of the same power is dropped)."""
     top: dict[tuple[int, int], int] = {}
-    for n, k, m in table:
-        top[(n, k)] = max(m, top.get((n, k), m))
-    return {key: c for key, c in table.items() if key[2] == top[key[:2]]}
+    for table in tables:
+        for n, k, m in table:
+            top[(n, k)] = max(m, top.get((n, k), m))
+    return tuple({key: c for key, c in table.items() if key[2] == top[key[:2]]} for table in tables)
+
+
+def _laurent(mapping) -> tuple[tuple[int, Fraction], ...]:
+    return tuple(sorted(mapping.items()))
+
+
+def _times(a, b):
+    """Product of two Laurent polynomials given as ``((power, coefficient), ...)``."""
+    out: dict[int, Fraction] = {}
+    for m1, c1 in a:
+        for m2, c2 in b:
+            out[m1 + m2] = out.get(m1 + m2, 0) + c1 * c2
+    return tuple(sorted(out.items()))
+
+
+def _derivative(a):
+    return tuple((m - 1, m * c) for m, c in a if m)
+
+
+def _b_field_at_a(config: "SwimmerConfig", faxen) -> Monomials:
+    """A in B's own field of orders 0, 2, 3 (A sits at C = -s in B's frame), ``F_A = 1 + (1/6) Lap``."""
+    on_a: Monomials = {}
+    for n in (0, 2, 3):
+        if n <= config.order:
+            field = axial_field(config.variant, n, -config.orientation)
+            sign = (-1) ** (n + 1)  # f_B^(n+1)
+            _add(on_a, n, n + 1, field.value, sign)
+            _add(on_a, n, n + 1, field.laplacian, sign * faxen)
+    return on_a
+
+
+def _paper_couplings(config: "SwimmerConfig", faxen):
+    on_a = _b_field_at_a(config, faxen)
+    on_b: Monomials = {}
+    rigid = axial_field(config.variant, 0, config.orientation)  # B sits at C = +s in A's frame
+    _add(on_b, 0, 1, rigid.value, 1)
+    _add(on_b, 0, 1, rigid.laplacian, faxen)
+    if config.order >= 2 and config.faxen:
+        _add(on_b, 2, 3, rigid.laplacian, PAPER.faxen_b2)  # f_A f_B^2 = f^3
+    return on_a, on_b
+
+
+def _consistent_couplings(config: "SwimmerConfig", faxen):
+    s = config.orientation
+    on_a = _b_field_at_a(config, faxen)
+    on_b: Monomials = {}
+    rigid = axial_field(config.variant, 0, s)
+    # A's flow along the axis at B: v_z(z_A + s L) = value(L), so E_zz = s value'(L), d_zz v_z = value''(L).
+    strain = tuple((m, s * c) for m, c in _derivative(rigid.value))
+    curvature = _derivative(_derivative(rigid.value))
+    # Faxen law of B's P2 shape delta: v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v.
+    shape_faxen = _sum(_scale(rigid.laplacian, -faxen), _scale(curvature, Fraction(1, 2) if config.faxen else 0))
+    _add(on_b, 0, 1, rigid.value, 1)
+    _add(on_b, 0, 1, rigid.laplacian, faxen)
+    if config.order >= 2:
+        delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2
+        _add(on_b, 2, 3, shape_faxen, delta_self)  # f_A f_B^2 = f^3
+    if config.order >= 1 and config.deformation:
+        delta = _laurent(AMBIENT_SHAPE2)  # per eps f_A
+        _add(on_b, 1, 2, delta, -SHAPE_MODES[2].translation)  # mobility f_B delta/5; f_A f_B = -f^2
+        _add(on_b, 1, 2, _times(delta, shape_faxen), 1)  # f_A delta (...); f_A^2 = f^2
+        mode = axial_of(SHAPE_MODES[2].velocity_r, SHAPE_MODES[2].velocity_theta, -s)
+        _add(on_a, 1, 2, _times(delta, _sum(mode.value, _scale(mode.laplacian, faxen))), -1)  # f_B delta
+    if config.order >= 3 and config.strain:
+        for n, a_n in CONSISTENT.shape[3].legendre().items():  # s^(3) = sum a_n f_B^3 P_n
+            _add(on_b, 3, 4, strain, -STRAIN_TRANSLATION[n] * a_n)  # G_n a_n f_B^3 f_A E_zz; f_B^3 f_A = -f^4
+    return on_a, on_b
+
+
+def _scale(a, factor):
+    return tuple((m, c * factor) for m, c in a if c * factor)
+
+
+def _sum(*terms):
+    out: dict[int, Fraction] = {}
+    for a in terms:
+        for m, c in a:
+            out[m] = out.get(m, 0) + c
+    return tuple(sorted((m, c) for m, c in out.items() if c))
 
 
 @lru_cache(maxsize=None)
 def velocity_monomials(config: "SwimmerConfig") -> tuple[Monomials, Monomials]:
     """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L.
 
-    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``. Interactions: A in B's field of
-    orders 0, 2, 3 with ``F_A = 1 + (1/6) Lap``; B in A's rigid field with
-    ``F_B = 1 + (1/6 + (31/228) eps^2 f_B^2) Lap``. ``config.far_field`` keeps only the slowest power of
-    1/L of each interaction monomial.
+    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
+    (module docstring). ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
     """
-    s = config.orientation
     coefficients = variant_coefficients(config.variant)
-    elastic = config.order >= 2
     faxen = FAXEN_SPHERE if config.faxen else 0
     self_a: Monomials = {(0, 1, 0): Fraction(1)}
     self_b: Monomials = {(0, 1, 0): Fraction(-1)}
-    if elastic:
+    if config.order >= 2:
         self_b[(2, 3, 0)] = -coefficients.velocity2  # f_B^3 = -f^3
-    on_a: Monomials = {}
-    for n in (0, 2, 3):
-        if n <= config.order:
-            field = axial_field(config.variant, n, -s)  # A sits at C = -s in B's frame
-            sign = (-1) ** (n + 1)  # f_B^(n+1)
-            _add(on_a, n, n + 1, field.value, sign)
-            _add(on_a, n, n + 1, field.laplacian, sign * faxen)
-    on_b: Monomials = {}
-    field = axial_field(config.variant, 0, s)  # B sits at C = +s in A's frame
-    _add(on_b, 0, 1, field.value, 1)
-    _add(on_b, 0, 1, field.laplacian, faxen)
-    if elastic and config.faxen:
-        _add(on_b, 2, 3, field.laplacian, coefficients.faxen_b2)  # f_A f_B^2 = f^3
+    couplings = _paper_couplings if config.variant == "paper" else _consistent_couplings
+    on_a, on_b = couplings(config, faxen)
     if config.far_field:
-        on_a, on_b = _far_field(on_a), _far_field(on_b)
+        on_a, on_b = _far_field(on_a, on_b)
     merge = lambda a, b: {k: a.get(k, 0) + b.get(k, 0) for k in a.keys() | b.keys()}  # noqa: E731
     return merge(self_a, on_a), merge(self_b, on_b)
+
+
+@lru_cache(maxsize=None)
+def rate_monomials(config: "SwimmerConfig") -> tuple[dict, dict]:
+    """The sliding-surface terms ``(U_A, U_B)`` as ``{(n, m): c}``, meaning ``c eps^n (df/dt) L^m``.
+
+    Empty unless variant "consistent" with ``sliding``: B1 = eps (df_B/dt) u_theta^(1)/sin on r = 1.
+    """
+    if config.variant == "paper" or not config.sliding or config.order < 1:
+        return {}, {}
+    b1 = CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), 0)  # u_theta^(1)/sin at r = 1: 1/2
+    squirmer = axial_of(SQUIRMER_VR, SQUIRMER_VTH, -config.orientation)
+    faxen = FAXEN_SPHERE if config.faxen else 0
+    on_a: dict = {}
+    for m, c in _sum(squirmer.value, _scale(squirmer.laplacian, faxen)):
+        on_a[(1, m)] = -b1 * c  # df_B/dt = -df/dt
+    if config.far_field and on_a:
+        top = max(m for _, m in on_a)
+        on_a = {k: c for k, c in on_a.items() if k[1] == top}
+    return on_a, {(1, 0): -b1 * SQUIRMER_TRANSLATION}
 
 
 def evaluate_monomials(table: Monomials, f, separation, eps):
@@ -180,10 +287,18 @@ def evaluate_monomials(table: Monomials, f, separation, eps):
     return out
 
 
-def sphere_velocities(f, separation, eps, config: "SwimmerConfig"):
-    """Axial velocities ``(U_A, U_B)`` for force density ``f = f_A = -f_B`` at separation L (arrays)."""
+def sphere_velocities(f, separation, eps, config: "SwimmerConfig", rate=0.0):
+    """Axial velocities ``(U_A, U_B)`` for force density ``f = f_A = -f_B`` and its time derivative
+    ``rate`` at separation L (arrays; ``rate`` only matters with sliding in variant "consistent")."""
     table_a, table_b = velocity_monomials(config)
-    return evaluate_monomials(table_a, f, separation, eps), evaluate_monomials(table_b, f, separation, eps)
+    rate_a, rate_b = rate_monomials(config)
+    u_a = evaluate_monomials(table_a, f, separation, eps) + _evaluate_rate(rate_a, rate, separation, eps)
+    u_b = evaluate_monomials(table_b, f, separation, eps) + _evaluate_rate(rate_b, rate, separation, eps)
+    return u_a, u_b
+
+
+def _evaluate_rate(table, rate, separation, eps):
+    return sum((float(c) * eps**n * rate * separation**m for (n, m), c in sorted(table.items())), 0.0)
 
 
 class Trajectory(eqx.Module):
@@ -205,7 +320,7 @@ def _solve(params: SwimmerParams, config: SwimmerConfig):
 
     def rhs(t, y, args):
         _, d_separation = y
-        u_a, u_b = sphere_velocities(forcing(t), rest + d_separation, eps, config)
+        u_a, u_b = sphere_velocities(forcing(t), rest + d_separation, eps, config, forcing.derivative(t))
         # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
         # error control acts on the drift itself, not on the stroke.
         return jnp.stack([(u_a + u_b) / 2, s * (u_b - u_a)])

@@ -65,3 +65,9 @@ def fitted_slope(xs, ys):
 def on_points(fun, points):
     """``fun`` at each point of ``points`` (shape (N, 3)), compiled once."""
     return jax.jit(jax.vmap(fun))(points)
+
+
+def cofactor(F):
+    """``cof F = det(F) F^-T`` of a 3x3 matrix, as cross products of its columns (polynomial in F)."""
+    a, b, c = F[:, 0], F[:, 1], F[:, 2]
+    return jnp.stack([jnp.cross(b, c), jnp.cross(c, a), jnp.cross(a, b)], axis=1)

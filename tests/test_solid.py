@@ -8,7 +8,7 @@ import pytest
 import elastoswim as es
 from elastoswim import constants as c
 
-from calculus import gradient_tensor, on_points, random_points, spherical_basis, sphere_point, taylor, tensor_divergence
+from calculus import cofactor, gradient_tensor, on_points, random_points, spherical_basis, sphere_point, taylor, tensor_divergence
 
 F = 0.7
 # Polynomial fields of O(1) size differentiated twice (and in eps up to three times): round-off ~1e-13.
@@ -44,8 +44,7 @@ def piola_balance(X, eps):
 
     def piola(Y):
         Fg = deformation_gradient(Y, eps)
-        cofactor = jnp.linalg.det(Fg) * jnp.linalg.inv(Fg).T
-        return cauchy_stress(Y, eps) @ cofactor
+        return cauchy_stress(Y, eps) @ cofactor(Fg)
 
     return tensor_divergence(piola, X) + body_force(eps)
 
@@ -141,13 +140,106 @@ def test_paper_gauge_of_the_third_order_displacement():
     np.testing.assert_allclose(centre, float(c.CENTRE_DISPLACEMENT3_PAPER) * F**3 * E_Z, atol=1e-15)
 
 
-def test_consistent_solid_fields_beyond_first_order_are_not_yet_available():
-    X = jnp.array([0.1, 0.2, 0.3])
-    np.testing.assert_array_equal(
-        es.solid_displacement_term(X, F, 1, variant="consistent"), es.solid_displacement_term(X, F, 1)
+# ----------------------------------------------------------------------------- variant "consistent"
+
+
+def consistent_deformation_gradient(X, eps):
+    u = lambda Y: es.solid_displacement(Y, F, eps, variant="consistent")  # noqa: E731
+    return jnp.eye(3) + gradient_tensor(u, X)
+
+
+def consistent_piola(X, eps):
+    """``P = sigma cof F`` with ``sigma = -p I + F F^T - I``."""
+    Fg = consistent_deformation_gradient(X, eps)
+    sigma = -es.solid_pressure(X, F, eps, variant="consistent") * jnp.eye(3) + Fg @ Fg.T - jnp.eye(3)
+    return sigma @ cofactor(Fg)
+
+
+def consistent_fluid_stress(x, eps):
+    grad = gradient_tensor(lambda y: es.fluid_velocity(y, F, eps, variant="consistent"), x)
+    return -es.fluid_pressure(x, F, eps, variant="consistent") * jnp.eye(3) + grad + grad.T
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_consistent_piola_balance_holds_at_each_order(material_points, n):
+    residual = on_points(
+        lambda X: taylor(lambda e: tensor_divergence(lambda Y: consistent_piola(Y, e), X) + body_force(e), n)(),
+        material_points,
     )
-    with pytest.raises(NotImplementedError, match="consistent"):
-        es.solid_displacement_term(X, F, 2, variant="consistent")
+    assert np.max(np.abs(residual)) < TOL
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_consistent_incompressible(material_points, n):
+    det = on_points(lambda X: taylor(lambda e: jnp.linalg.det(consistent_deformation_gradient(X, e)), n)(), material_points)
+    assert np.max(np.abs(det)) < TOL
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_consistent_traction_continuity_per_reference_area(n):
+    """``P N = eps sigma_f(X + u) cof(F) N`` on |X| = 1 (Nanson), order by order."""
+
+    def mismatch(theta):
+        N = sphere_point(theta)
+
+        def residual(e):
+            Fg = consistent_deformation_gradient(N, e)
+            x = N + es.solid_displacement(N, F, e, variant="consistent")
+            cof = cofactor(Fg)
+            return consistent_piola(N, e) @ N - e * consistent_fluid_stress(x, e) @ cof @ N
+
+        return taylor(residual, n)()
+
+    assert np.max(np.abs(on_points(mismatch, THETAS))) < TOL
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_consistent_no_slip_at_the_material_surface(n):
+    """``v(X + u(X)) = U e_z`` on |X| = 1: the fluid sticks to the material surface, order by order."""
+
+    def mismatch(theta):
+        N = sphere_point(theta)
+
+        def residual(e):
+            x = N + es.solid_displacement(N, F, e, variant="consistent")
+            return es.fluid_velocity(x, F, e, variant="consistent") - es.sphere_velocity(F, e, variant="consistent") * E_Z
+
+        return taylor(residual, n)()
+
+    assert np.max(np.abs(on_points(mismatch, THETAS))) < TOL
+
+
+def test_paper_fields_fail_the_consistent_traction_condition():
+    """The paper's O(eps^2) fields violate the Nanson traction condition (NOTES section 2)."""
+
+    def residual2(theta):
+        N = sphere_point(theta)
+
+        def residual(e):
+            Fg = deformation_gradient(N, e)
+            cof = cofactor(Fg)
+            P = cauchy_stress(N, e) @ cof
+            x = N + displacement(N, e)
+            grad = gradient_tensor(lambda y: es.fluid_velocity(y, F, e), x)
+            sigma_f = -es.fluid_pressure(x, F, e) * jnp.eye(3) + grad + grad.T
+            return P @ N - e * sigma_f @ cof @ N
+
+        return taylor(residual, 2)()
+
+    assert np.max(np.abs(on_points(residual2, THETAS))) > 0.1
+
+
+def test_consistent_centroid_gauge():
+    """``int_ball u dV = 0`` at each order (Gauss-Legendre in r and cos theta, exact for polynomials)."""
+    nodes, weights = np.polynomial.legendre.leggauss(8)
+    r, w_r = (nodes + 1) / 2, weights / 2
+    for n in (1, 2, 3):
+        total = 0.0
+        for ri, wi in zip(r, w_r):
+            for ci, wc in zip(nodes, weights):
+                X = jnp.array([ri * np.sqrt(1 - ci**2), 0.0, ri * ci])
+                total += wi * wc * ri**2 * float(es.solid_displacement_term(X, F, n, variant="consistent")[2])
+        assert abs(total) < 1e-14
 
 
 def test_solid_fields_reject_points_outside_the_reference_sphere():

@@ -2,8 +2,9 @@
 
 Variant "paper" returns the printed fields (``constants.SOLID_PAPER``). They satisfy the paper's own
 equations, which take the material divergence of the Cauchy stress; the correct first-Piola balance
-fails at O(eps^2) (NOTES section 2, documented in the tests). Variant "consistent" has O(eps) only
-(linear elasticity, the same in both variants) until the consistent-model derivation lands.
+fails at O(eps^2) (NOTES section 2, documented in the tests). Variant "consistent" returns the fields
+of ``derivation/elastic_sphere.py``: first-Piola balance, ``det F = 1``, traction continuity per
+reference area with the fluid stress at the deformed point, centroid gauge ``int u dV = 0``.
 """
 
 from __future__ import annotations
@@ -16,20 +17,14 @@ from .._validate import check_eps, check_finite, check_order, check_points, requ
 
 def _solid_polys(variant: str, n: int):
     check_order(n, 1, 3)
-    solid = variant_coefficients(variant).solid
-    if n not in solid:
-        raise NotImplementedError(
-            f"variant {variant!r} has solid fields of orders {sorted(solid)} only; the consistent "
-            "O(eps^2)-O(eps^3) solid fields arrive with the consistent-model derivation"
-        )
-    return solid[n]
+    return variant_coefficients(variant).solid[n]
 
 
 @lru_cache(maxsize=None)
 def _displacement_terms(variant: str, n: int):
     ur, uth, _ = _solid_polys(variant, n)
     alpha, beta = _poly.vector_terms(ur, uth)
-    # The printed fields are smooth at the centre: the x/r singularities cancel exactly.
+    # The fields are smooth at the centre: the x/r singularities cancel exactly.
     assert _poly.is_regular(alpha) and _poly.is_regular(beta)
     return alpha, beta
 
