@@ -27,6 +27,8 @@ reproduce-quick: $(STAMP)
 
 derive: $(STAMP)
 	$(BIN)/python derivation/shape_modes.py
+	$(BIN)/python derivation/interactions.py
+	$(BIN)/python derivation/elastic_sphere.py
 
 clean:
 	rm -rf $(OUT) .pytest_cache

@@ -24,7 +24,16 @@ import jax.numpy as jnp
 
 from ._validate import require_float64, warn_expansion
 from .forcing import Fourier, Sinusoid, cycle_mean
-from .swimmer import CONTACT, Monomials, SwimmerConfig, SwimmerParams, _solve, sphere_velocities, velocity_monomials
+from .swimmer import (
+    CONTACT,
+    Monomials,
+    SwimmerConfig,
+    SwimmerParams,
+    _solve,
+    length_actuation_force,
+    sphere_velocities,
+    velocity_monomials,
+)
 
 METHODS = ("closed", "quadrature", "ode")
 # The instantaneous swimming velocity is a polynomial of degree <= 4 in f (order 3: eps^3 f_B^4).
@@ -81,7 +90,14 @@ def _closed(params, config):
 
 def _quadrature(params, config):
     forcing = params.forcing
-    velocity = lambda t: _swimming_velocity(forcing(t), params.L, params.eps, config, forcing.derivative(t))  # noqa: E731
+
+    def velocity(t):
+        if config.actuation == "force":
+            f, rate = forcing(t), forcing.derivative(t)
+        else:  # the force that gives dL/dt = -2 s f(t) at the fixed L (small-stroke limit)
+            f, rate = length_actuation_force(t, params.L, params.eps, forcing, config, stroke=False)
+        return _swimming_velocity(f, params.L, params.eps, config, rate)
+
     return cycle_mean(velocity, forcing.period, quadrature_points(params, config))
 
 

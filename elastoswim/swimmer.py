@@ -95,7 +95,10 @@ class SwimmerConfig:
     sliding: the couplings of variant "consistent" (see the module docstring; ignored by "paper").
     orientation: +1 (A behind B)
     or -1 (mirrored). solver/rtol/atol/step/steps_per_cycle/max_steps/adjoint: diffrax settings
-    ("adaptive" PID steps or "constant" steps). cycles: forcing periods per ODE run.
+    ("adaptive" PID steps or "constant" steps). cycles: forcing periods per ODE run. actuation:
+    "force" (the paper's: f(t) prescribed, L(t) follows and drifts) or "length" (the rod length
+    ``L(t) = L - 2 s int_0^t f`` prescribed, the internal force solved at each instant; the stroke is
+    periodic).
     saves_per_cycle: trajectory samples per period. quadrature_points: trapezoidal points per period.
     """
 
@@ -115,6 +118,7 @@ class SwimmerConfig:
     max_steps: int = 100_000
     adjoint: str = "recursive"
     cycles: int = 1
+    actuation: str = "force"
     saves_per_cycle: int = 64
     quadrature_points: int = 64
 
@@ -126,6 +130,7 @@ class SwimmerConfig:
             f"solver must be one of {sorted(SOLVERS)}": self.solver in SOLVERS,
             f"adjoint must be one of {sorted(ADJOINTS)}": self.adjoint in ADJOINTS,
             "step must be 'adaptive' or 'constant'": self.step in ("adaptive", "constant"),
+            "actuation must be 'force' or 'length'": self.actuation in ("force", "length"),
             "rtol and atol must be > 0": self.rtol > 0 and self.atol > 0,
             "cycles, steps_per_cycle, saves_per_cycle, quadrature_points and max_steps must be >= 1": min(
                 self.cycles, self.steps_per_cycle, self.saves_per_cycle, self.quadrature_points, self.max_steps
@@ -314,16 +319,59 @@ class Trajectory(eqx.Module):
     cycle_separation_change: jax.Array
 
 
+# Newton steps for the internal force of length actuation; the residual is a polynomial of degree
+# <= 4 in f and the start f = profile is O(1/L) from the root: six steps reach round-off.
+NEWTON_STEPS = 6
+
+
+def prescribed_separation(t, rest, forcing, config: "SwimmerConfig"):
+    """Length actuation: ``L(t) = L - 2 s int_0^t f``, the stroke force actuation has at leading order."""
+    return rest - 2 * config.orientation * forcing.integral(t)
+
+
+def internal_force(profile, separation, eps, config: "SwimmerConfig"):
+    """The force density ``f_A = -f_B`` that makes ``s (U_B - U_A) = -2 s profile`` at separation L
+    (the stroke rate of length actuation; the sliding term is left out)."""
+    target = -2 * config.orientation * profile
+
+    def residual(f):
+        u_a, u_b = sphere_velocities(f, separation, eps, config)
+        return config.orientation * (u_b - u_a) - target
+
+    def newton(_, f):
+        return f - residual(f) / jax.grad(residual)(f)
+
+    return jax.lax.fori_loop(0, NEWTON_STEPS, newton, profile)
+
+
+def length_actuation_force(t, rest, eps, forcing, config: "SwimmerConfig", stroke: bool = True):
+    """``(f, df/dt)`` of length actuation at time t; ``stroke=False`` holds the separation at L (the
+    small-stroke limit). ``df/dt`` (used only by the O(eps) sliding term) is the time derivative of the
+    force solved without sliding, so the length constraint holds to O(eps^2 nu)."""
+
+    def force(t):
+        separation = prescribed_separation(t, rest, forcing, config) if stroke else rest
+        return internal_force(forcing(t), separation, eps, config)
+
+    return jax.jvp(force, (t,), (jnp.ones_like(t),))
+
+
 def _solve(params: SwimmerParams, config: SwimmerConfig):
     eps, rest, forcing = params.eps, params.L, params.forcing
     s = config.orientation
 
     def rhs(t, y, args):
-        _, d_separation = y
-        u_a, u_b = sphere_velocities(forcing(t), rest + d_separation, eps, config, forcing.derivative(t))
+        if config.actuation == "force":
+            f, rate = forcing(t), forcing.derivative(t)
+            u_a, u_b = sphere_velocities(f, rest + y[1], eps, config, rate)
+            stroke_rate = s * (u_b - u_a)
+        else:
+            f, rate = length_actuation_force(t, rest, eps, forcing, config)
+            u_a, u_b = sphere_velocities(f, prescribed_separation(t, rest, forcing, config), eps, config, rate)
+            stroke_rate = -2 * s * forcing(t)
         # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
         # error control acts on the drift itself, not on the stroke.
-        return jnp.stack([(u_a + u_b) / 2, s * (u_b - u_a)])
+        return jnp.stack([(u_a + u_b) / 2, stroke_rate])
 
     period = forcing.period
     t1 = config.cycles * period
@@ -342,6 +390,8 @@ def _solve(params: SwimmerParams, config: SwimmerConfig):
         f"the ODE solver failed (most often: it exhausted its step budget, max_steps={config.max_steps}); "
         "raise SwimmerConfig.max_steps, loosen rtol/atol, or use fewer cycles",
     )
+    if config.actuation == "length":  # the prescribed stroke, exactly periodic
+        ys = ys.at[:, 1].set(jax.vmap(lambda t: prescribed_separation(t, rest, forcing, config))(ts) - rest)
     separation = rest + ys[:, 1]
     ys = eqx.error_if(ys, jnp.min(separation) <= CONTACT,
                       "the stroke brings the spheres into contact (min L(t) <= 2): increase L or nu, or lower the amplitude")

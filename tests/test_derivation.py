@@ -1,17 +1,41 @@
-"""The sympy derivation regenerates the exact shape-mode fields stored in constants.py."""
+"""The sympy derivations regenerate the exact coefficients stored in elastoswim.constants.
+
+The shape-mode fields and the coupling coefficients (strain translation G_n, the squirmer) are derived
+in every run. The full elastic-sphere derivation (orders 1-3, both balances) takes minutes: it runs
+with ``make derive`` or ``ELASTOSWIM_SLOW=1``; in every run its equations are checked instead by
+autodiff (tests/test_solid.py: Piola balance, det F = 1, Nanson traction, no-slip, centroid gauge).
+"""
 
 import importlib.util
+import os
+import sys
 from pathlib import Path
 
 import pytest
 
 pytest.importorskip("sympy")
 
-SCRIPT = Path(__file__).resolve().parents[1] / "derivation" / "shape_modes.py"
+DERIVATION = Path(__file__).resolve().parents[1] / "derivation"
 
 
-def test_derivation_reproduces_the_stored_fields():
-    spec = importlib.util.spec_from_file_location("shape_modes", SCRIPT)
+def load(name):
+    sys.path.insert(0, str(DERIVATION))
+    spec = importlib.util.spec_from_file_location(name, DERIVATION / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
+    return module
+
+
+def test_shape_mode_fields_are_regenerated():
+    module = load("shape_modes")
     assert module.compare(module.derive()) == []
+
+
+def test_coupling_coefficients_are_regenerated():
+    assert load("interactions").compare(ambient=False) == []
+
+
+@pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="minutes of sympy: make derive")
+def test_elastic_sphere_and_ambient_deformation_are_regenerated():
+    assert load("elastic_sphere").compare() == []
+    assert load("interactions").compare(ambient=True) == []

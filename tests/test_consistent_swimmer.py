@@ -1,0 +1,121 @@
+"""Variant "consistent" of the swimmer: reciprocity, the (3/16) eps/L^2 law, the drift of L, length actuation."""
+
+from fractions import Fraction
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import elastoswim as es
+from elastoswim.axial import axial_of
+from elastoswim.constants import SHAPE_MODES, STRAIN_TRANSLATION
+from elastoswim.cycle import closed_form_monomials
+from elastoswim.swimmer import velocity_monomials
+
+C = es.SwimmerConfig
+CONSISTENT = C(variant="consistent")
+
+
+def params(eps=0.05, L=20.0, nu=10.0, amplitude=1.0):
+    return es.SwimmerParams(eps, L, es.Sinusoid(nu, amplitude))
+
+
+def slope(x, y):
+    return np.polyfit(np.log(x), np.log(np.abs(y)), 1)[0]
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_reciprocity_of_each_shape_mode(n):
+    """B of fixed shape ``1 + a P_n``: A's velocity in B's mode flow (its 1/L^2 stresslet) and B's
+    translation ``G_n a E_zz`` in A's strain cancel in U_A + U_B, for any a, f (exact rationals)."""
+    mode = axial_of(SHAPE_MODES[n].velocity_r, SHAPE_MODES[n].velocity_theta, -1)  # at A, behind B
+    stresslet = dict(mode.value).get(-2, Fraction(0))  # per a f_B
+    rigid = axial_of(es.constants.RIGID_VR, es.constants.RIGID_VTH, 1)  # A's unit field at B
+    strain = -1 * dict(rigid.value)[-1]  # d/dL of (3/2)/L: E_zz per f_A, 1/L^2 part
+    # f_A = -f_B: U_A + U_B at O(a/L^2) = a f_B (stresslet - G_n strain).
+    assert stresslet - STRAIN_TRANSLATION[n] * strain == 0
+    assert n == 2 or stresslet != 0  # P1 and P3 do carry a stresslet; P2 (fore-aft symmetric) none
+
+
+def test_the_papers_mechanism_cancels_in_the_consistent_model():
+    """The O(eps^3/L^2) terms (B's self-induced stresslet at A and B's shape in A's strain) cancel."""
+    table_a, table_b = velocity_monomials(CONSISTENT)
+    assert table_a[(3, 4, -2)] != 0 and table_a[(3, 4, -2)] + table_b[(3, 4, -2)] == 0
+    closed = closed_form_monomials(CONSISTENT)
+    assert closed == {(1, 2, -2): Fraction(3, 8), (2, 3, 0): Fraction(37, 760)}
+
+
+def test_closed_form_is_three_sixteenths():
+    for eps, L in [(0.05, 20.0), (0.01, 50.0)]:
+        np.testing.assert_allclose(es.mean_velocity(params(eps, L), "closed", CONSISTENT), 3 / 16 * eps / L**2, rtol=1e-14)
+
+
+def test_consistent_mean_velocity_scaling_in_eps_and_L():
+    """Quadrature and ODE (small stroke) follow eps^1 and L^-2 and tend to (3/16) eps/L^2."""
+    eps = np.array([0.005, 0.01, 0.02, 0.04])
+    ode_eps = [float(es.mean_velocity(params(e, 40.0, 40.0), "ode", CONSISTENT)) for e in eps]
+    assert abs(slope(eps, ode_eps) - 1) < 0.02
+    Ls = np.array([20.0, 40.0, 80.0, 160.0])
+    quad = np.array([float(es.mean_velocity(params(0.02, L), "quadrature", CONSISTENT)) for L in Ls])
+    ode = np.array([float(es.mean_velocity(params(0.02, L, 40.0), "ode", CONSISTENT)) for L in Ls])
+    closed = 3 / 16 * 0.02 / Ls**2
+    assert abs(slope(Ls, quad) + 2) < 0.02 and abs(slope(Ls, ode) + 2) < 0.05
+    assert abs(slope(Ls, quad / closed - 1) + 2) < 0.1  # full fields: O(1/L^2) corrections
+    assert abs(ode[-1] / closed[-1] - 1) < 0.01
+
+
+def test_force_actuation_drift_of_L_matches_notes():
+    """d<L>/dt = (7/8) eps / Lbar^2 (NOTES section 5): 3/8 from B's deformation by A, 1/2 from sliding."""
+    def drift(eps, L, **switches):
+        p = params(eps, L, 5.0)
+        tr = es.simulate(p, CONSISTENT.replace(cycles=2, **switches))
+        Lbar = float(jnp.mean(tr.separation[:-1]))
+        return float(tr.cycle_separation_change[-1]) / float(p.forcing.period) / (eps / Lbar**2)
+
+    ratios = [drift(0.02, L) for L in (20.0, 40.0, 80.0)]
+    assert abs(ratios[-1] - 7 / 8) < 0.01 * 7 / 8
+    assert abs(ratios[0] - 7 / 8) > abs(ratios[1] - 7 / 8) > abs(ratios[2] - 7 / 8)  # converging
+    assert abs(drift(0.02, 80.0, sliding=False) - 3 / 8) < 0.01
+    assert abs(drift(0.02, 80.0, deformation=False) - 1 / 2) < 0.01
+    assert abs(drift(0.01, 80.0) / ratios[-1] - 1) < 0.01  # linear in eps
+
+
+def test_switches_remove_their_terms():
+    p = params()
+    assert abs(float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False)))) < 1e-20
+    no_slide = es.mean_velocity(p, "quadrature", CONSISTENT.replace(sliding=False))
+    np.testing.assert_allclose(no_slide, es.mean_velocity(p, "quadrature", CONSISTENT), rtol=1e-12)  # <df/dt> = 0
+
+
+def test_length_actuation_stroke_is_periodic_and_rigid_spheres_do_not_swim():
+    config = CONSISTENT.replace(actuation="length", cycles=3)
+    tr = es.simulate(params(0.05, 10.0), config)
+    np.testing.assert_allclose(tr.cycle_separation_change, 0.0, atol=1e-14)
+    assert float(jnp.min(tr.cycle_displacement)) > 0
+    rigid = es.simulate(params(0.0, 10.0), config)
+    np.testing.assert_allclose(rigid.cycle_displacement, 0.0, atol=1e-15)
+
+
+@pytest.mark.parametrize("variant", ["paper", "consistent"])
+def test_length_actuation_agrees_with_force_actuation_at_leading_order(variant):
+    """Length actuation of profile f needs the force f/g(L), g = 1 - 3/(2L) + 1/L^3 (Rotne-Prager): it
+    matches force actuation of amplitude 1/g(L) up to O(eps) corrections of the force."""
+    config = C(variant=variant)
+    for L in (10.0, 20.0):
+        g = 1 - 3 / (2 * L) + 1 / L**3
+        length = es.mean_velocity(params(0.01, L), "quadrature", config.replace(actuation="length"))
+        force = es.mean_velocity(params(0.01, L, amplitude=1 / g), "quadrature", config)
+        np.testing.assert_allclose(length, force, rtol=0.02)
+
+
+@pytest.mark.parametrize("actuation, method", [("force", "ode"), ("length", "quadrature")])
+def test_consistent_variant_under_jit_vmap_grad(actuation, method):
+    config = CONSISTENT.replace(actuation=actuation)
+    fn = lambda e, L: es.mean_velocity(es.SwimmerParams(e, L, es.Sinusoid(10.0)), method, config)  # noqa: E731
+    batched = jax.jit(jax.vmap(fn))(jnp.array([0.02, 0.04]), jnp.array([15.0, 20.0]))
+    np.testing.assert_allclose(batched, [fn(0.02, 15.0), fn(0.04, 20.0)], rtol=1e-10)
+    g = jax.grad(fn, argnums=(0, 1))(0.02, 15.0)
+    h = 1e-6
+    np.testing.assert_allclose(g[0], (fn(0.02 + h, 15.0) - fn(0.02 - h, 15.0)) / (2 * h), rtol=1e-5)
+    np.testing.assert_allclose(g[1], (fn(0.02, 15.0 + 1e-4) - fn(0.02, 15.0 - 1e-4)) / 2e-4, rtol=1e-5)
