@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto
 
 EXPERIMENTS := $(filter-out experiments/_%,$(sort $(wildcard experiments/*.py)))
 

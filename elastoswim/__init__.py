@@ -11,6 +11,9 @@ from ._validate import Float64Required as Float64Required
 from .cycle import METHODS as METHODS
 from .cycle import mean_velocity as mean_velocity
 from .cycle import mean_velocity_grad as mean_velocity_grad
+from .design import Constraints as Constraints
+from .design import DesignResult as DesignResult
+from .design import optimise_forcing as optimise_forcing
 from .faxen import faxen as faxen
 from .faxen import faxen_deformed as faxen_deformed
 from .faxen import faxen_paper_elastic as faxen_paper_elastic
