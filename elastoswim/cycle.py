@@ -114,13 +114,8 @@ def _mean_velocity(params, method, config):
     return {"closed": _closed, "quadrature": _quadrature, "ode": _ode}[method](params, config)
 
 
-def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()):
-    """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``METHODS``.
-
-    jit-compiled once per (method, config, shapes); new parameter values reuse the compiled program.
-    Works under ``jax.jit``, ``jax.vmap`` and ``jax.grad`` (reverse mode; for forward mode through the
-    ODE use ``config.adjoint = "forward"`` or ``mean_velocity_grad(..., mode="forward")``).
-    """
+def _check_inputs(params, method, config) -> None:
+    """Python-level checks (types, precision) and the eager expansion warning."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if not isinstance(config, SwimmerConfig):
@@ -131,20 +126,38 @@ def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerCon
     leaves = [params.eps, *jax.tree.leaves(params.forcing)]
     if not any(isinstance(x, jax.core.Tracer) for x in leaves):  # only eager calls can warn
         warn_expansion(params.forcing.peak(), params.eps, config.order, "mean_velocity")
+
+
+def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()):
+    """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``METHODS``.
+
+    jit-compiled once per (method, config, shapes); new parameter values reuse the compiled program.
+    Works under ``jax.jit``, ``jax.vmap`` and ``jax.grad`` (reverse mode; for forward mode through the
+    ODE use ``config.adjoint = "forward"`` or ``mean_velocity_grad(..., mode="forward")``).
+    """
+    _check_inputs(params, method, config)
     return _mean_velocity(params, method, config)
+
+
+@partial(jax.jit, static_argnames=("method", "config", "mode"))
+def _value_and_gradient(params, method, config, mode):
+    fn = lambda p: _mean_velocity(p, method, config)  # noqa: E731
+    if mode == "forward":
+        return fn(params), jax.jacfwd(fn)(params)
+    return jax.value_and_grad(fn)(params)
 
 
 def mean_velocity_grad(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig(),
                        *, mode: str = "forward"):
-    """``(Ubar, dUbar/dparams)``, the gradient a ``SwimmerParams`` of the same shape.
+    """``(Ubar, dUbar/dparams)``, the gradient a ``SwimmerParams`` of the same shape; compiled once.
 
     ``mode="forward"`` (jacfwd; with ``diffrax.ForwardMode`` through the ODE) is cheaper for the
     handful of scalars (eps, L, nu); ``mode="reverse"`` (``RecursiveCheckpointAdjoint``) for many
     forcing coefficients.
     """
+    if mode not in ("forward", "reverse"):
+        raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")
+    _check_inputs(params, method, config)
     if mode == "forward":
-        fn = lambda p: mean_velocity(p, method, config.replace(adjoint="forward"))  # noqa: E731
-        return fn(params), jax.jacfwd(fn)(params)
-    if mode == "reverse":
-        return jax.value_and_grad(lambda p: mean_velocity(p, method, config))(params)
-    raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")
+        config = config.replace(adjoint="forward")
+    return _value_and_gradient(params, method, config, mode)

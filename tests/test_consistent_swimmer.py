@@ -119,3 +119,14 @@ def test_consistent_variant_under_jit_vmap_grad(actuation, method):
     h = 1e-6
     np.testing.assert_allclose(g[0], (fn(0.02 + h, 15.0) - fn(0.02 - h, 15.0)) / (2 * h), rtol=1e-5)
     np.testing.assert_allclose(g[1], (fn(0.02, 15.0 + 1e-4) - fn(0.02, 15.0 - 1e-4)) / 2e-4, rtol=1e-5)
+
+
+@pytest.mark.parametrize("variant", ["paper", "consistent"])
+@pytest.mark.parametrize("actuation", ["force", "length"])
+def test_every_variant_and_actuation_under_jit_vmap_grad(variant, actuation):
+    config = C(variant=variant, actuation=actuation)
+    fn = lambda e: es.mean_velocity(es.SwimmerParams(e, 12.0, es.Sinusoid(10.0)), "quadrature", config)  # noqa: E731
+    eps = jnp.array([0.02, 0.05])
+    np.testing.assert_allclose(jax.jit(jax.vmap(fn))(eps), [fn(0.02), fn(0.05)], rtol=1e-12)
+    grad = jax.grad(fn)(0.05)
+    np.testing.assert_allclose(grad, (fn(0.05 + 1e-6) - fn(0.05 - 1e-6)) / 2e-6, rtol=1e-6)
