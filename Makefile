@@ -15,15 +15,13 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto
-
-EXPERIMENTS := $(filter-out experiments/_%,$(sort $(wildcard experiments/*.py)))
+	$(BIN)/python -m pytest -q -n auto --dist loadfile
 
 reproduce: $(STAMP)
-	@for script in $(EXPERIMENTS); do echo "== $$script"; $(BIN)/python $$script --out $(OUT) || exit 1; done
+	$(BIN)/elastoswim reproduce --out $(OUT)
 
 reproduce-quick: $(STAMP)
-	@for script in $(EXPERIMENTS); do echo "== $$script"; $(BIN)/python $$script --quick --out $(OUT) || exit 1; done
+	$(BIN)/elastoswim reproduce --quick --out $(OUT)
 
 derive: $(STAMP)
 	$(BIN)/python derivation/shape_modes.py

@@ -90,8 +90,10 @@ def check_points(x, *, inside: bool, what: str):
 
 
 def _expansion_message(size: float, order: int, where: str) -> str | None:
+    if not size >= 0:  # negative or NaN input gets its own error
+        return None
     estimate = size ** (order + 1)
-    if not estimate > EXPANSION_WARN:  # also NaN: non-finite input gets its own error
+    if not estimate > EXPANSION_WARN:
         return None
     return (
         f"{where}: eps*|f| = {size:.3g} is large for an expansion truncated at O(eps^{order}); "

@@ -1,0 +1,177 @@
+"""The ``elastoswim`` command line: ``ubar`` (the mean velocity and its gradient) and ``reproduce``.
+
+Exit status 0 on success, 2 on bad arguments (with a one-line reason). ``--json`` prints machine-readable
+output. The command owns its process, so it switches on 64-bit JAX before any array exists.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
+
+
+def _enable_x64():
+    os.environ.setdefault("JAX_ENABLE_X64", "1")
+    import logging
+
+    import jax
+
+    jax.config.update("jax_enable_x64", True)
+    # A failed check inside jit is reported once, as a one-line reason, not as JAX's callback traceback.
+    logging.getLogger("jax._src.callback").setLevel(logging.CRITICAL)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="elastoswim", description="Elastic two-sphere swimmer in Stokes flow.")
+    commands = parser.add_subparsers(dest="command", required=True)
+    ubar = commands.add_parser("ubar", help="mean swimming velocity (and gradients)", description="Print Ubar.")
+    ubar.add_argument("--eps", type=float, default=0.1, help="viscous/elastic stress ratio (default 0.1)")
+    ubar.add_argument("--L", type=float, default=10.0, help="rest separation of the centres, in radii (default 10)")
+    ubar.add_argument("--nu", type=float, default=10.0, help="forcing frequency (default 10)")
+    ubar.add_argument("--method", choices=("closed", "quadrature", "ode"), default="ode")
+    ubar.add_argument("--variant", choices=("paper", "consistent"), default="paper")
+    ubar.add_argument("--actuation", choices=("force", "length"), default="force")
+    ubar.add_argument("--grad", action="store_true", help="also print dUbar/deps and dUbar/dL")
+    ubar.add_argument("--json", action="store_true", help="machine-readable output")
+    reproduce = commands.add_parser("reproduce", help="run every experiment and write the report",
+                                    description="Run every experiment and write OUT/report.md.")
+    reproduce.add_argument("--quick", action="store_true", help="coarse experiments (well under a minute)")
+    reproduce.add_argument("--out", type=Path, default=Path("out"), help="output folder (default out)")
+    return parser
+
+
+def _ubar(args) -> int:
+    _enable_x64()
+    import elastoswim as es
+
+    params = es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu))
+    config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
+    try:
+        if args.grad:
+            value, grad = es.mean_velocity_grad(params, args.method, config)
+            result = {"ubar": float(value), "dubar_deps": float(grad.eps), "dubar_dL": float(grad.L)}
+        else:
+            result = {"ubar": float(es.mean_velocity(params, args.method, config))}
+    except Exception as error:  # a library check on the values: report it as a bad argument
+        print(f"elastoswim ubar: error: {_reason(error)}", file=sys.stderr)
+        return 2
+    result.update(eps=args.eps, L=args.L, nu=args.nu, method=args.method, variant=args.variant)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(" ".join(f"{k} = {v:.10g}" if isinstance(v, float) else f"{k} = {v}" for k, v in result.items()))
+    return 0
+
+
+def _reason(error: Exception) -> str:
+    """The one-line reason of a library error (checks inside jit arrive wrapped by the runtime)."""
+    text = str(error)
+    marker = "EquinoxRuntimeError: "
+    if marker in text:
+        return text.split(marker, 1)[1].strip().splitlines()[0]
+    lines = text.strip().splitlines()
+    return lines[0] if lines else type(error).__name__
+
+
+def report_table():
+    """Rows ``(quantity, printed, paper variant, consistent variant, verdict)`` of the paper's numbers."""
+    _enable_x64()
+    import jax.numpy as jnp
+
+    import elastoswim as es
+    from elastoswim.constants import CONSISTENT, PAPER, STRESSLET3_PAPER
+
+    eps, L = 1e-3, 1e3  # small enough that each coefficient is read off to ~1e-6
+
+    def u2(variant):
+        return float((es.sphere_velocity(1.0, eps, variant=variant) - 1.0) / eps**2)
+
+    def aspect(variant):
+        return float((1.0 - es.aspect_ratio(1.0, eps, variant=variant)) / eps**2)
+
+    def p3(variant):
+        return float(CONSISTENT.shape[3].legendre().get(3, 0) if variant == "consistent" else PAPER.shape[3].legendre().get(3, 0))
+
+    def ubar(variant, power):
+        config = es.SwimmerConfig(variant=variant)
+        return float(es.mean_velocity(es.SwimmerParams(eps, L, es.Sinusoid(10.0)), "closed", config) * L**2 / eps**power)
+
+    def stresslet(variant):
+        x = jnp.array([0.0, 0.0, 1e4])
+        return float(-es.fluid_velocity_term(x, 1.0, 3, variant=variant)[2] * 1e8 / 2)
+
+    rows = [
+        ("U_2 (U = f [1 + U_2 f^2 eps^2])", Fraction(-31, 380), u2("paper"), u2("consistent"), "differs: Piola balance (NOTES 2)"),
+        ("aspect ratio 1 - c f^2 eps^2: c", Fraction(93, 152), aspect("paper"), aspect("consistent"), "differs: follows s^(2)"),
+        ("P3 coefficient of s^(3)", PAPER.shape[3].legendre()[3], p3("paper"), p3("consistent"), "differs: Piola balance (NOTES 2)"),
+        ("stresslet of v^(3): -r^2 v_r / (3C^2-1)", STRESSLET3_PAPER, stresslet("paper"), stresslet("consistent"),
+         "differs: the gauge (P1) part of s^(3)"),
+        ("Faxen F_B: c in (1/6 + c eps^2 f_B^2) Lap", Fraction(31, 228), float(PAPER.faxen_b2), None,
+         "replaced: Faxen law of the P2 shape (NOTES 3)"),
+        ("Ubar L^2 / eps^3 (sinusoid)", Fraction(24993, 136192), ubar("paper", 3), ubar("consistent", 3),
+         "differs: consistent Ubar = (3/16) eps/L^2 (NOTES 4)"),
+        ("Ubar L^2 / eps (sinusoid)", None, ubar("paper", 1), ubar("consistent", 1), "consistent leading order 3/16"),
+    ]
+    return rows
+
+
+def _fmt(value):
+    if value is None:
+        return "-"
+    if isinstance(value, Fraction):
+        return f"{value} = {float(value):.6g}"
+    return f"{value:.6g}"
+
+
+def _reproduce(args) -> int:
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    scripts = sorted(p for p in EXPERIMENTS.glob("*.py") if not p.name.startswith("_"))
+    start = time.perf_counter()
+    for i, script in enumerate(scripts, 1):
+        print(f"[{i}/{len(scripts)}] {script.stem} ...", flush=True)
+        command = [sys.executable, str(script), "--out", str(out)] + (["--quick"] if args.quick else [])
+        result = subprocess.run(command, capture_output=True, text=True)
+        if result.returncode:
+            print(result.stderr[-2000:], file=sys.stderr)
+            return 1
+    rows = report_table()
+    figures = sorted(p.name for p in out.glob("*.png"))
+    lines = [
+        "# elastoswim: the paper's results, reproduced and corrected",
+        "",
+        "Variant `paper` is the published model (printed slips mended); variant `consistent` is the corrected",
+        "model (docs/physics.md). Coefficients are read off the library's functions at eps = 1e-3 (L = 1e3).",
+        "",
+        "| quantity | printed in the paper | library, paper | library, consistent | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    for name, printed, paper, consistent, verdict in rows:
+        agrees = printed is not None and paper is not None and abs(float(printed) - paper) <= 1e-4 * abs(float(printed))
+        lines.append(f"| {name} | {_fmt(printed)} | {_fmt(paper)}{' (reproduced)' if agrees else ''} | "
+                     f"{_fmt(consistent)} | {verdict} |")
+    lines += ["", "## Figures", ""] + [f"![{name}]({name})" for name in figures]
+    lines += ["", f"Generated in {time.perf_counter() - start:.1f} s{' (quick mode)' if args.quick else ''}."]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    table = [dict(zip(("quantity", "printed", "paper", "consistent", "verdict"),
+                      (r[0], None if r[1] is None else float(r[1]), r[2], r[3], r[4]))) for r in rows]
+    (out / "report.json").write_text(json.dumps({"table": table, "figures": figures}, indent=1))
+    print(f"wrote {out / 'report.md'}")
+    return 0
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    return {"ubar": _ubar, "reproduce": _reproduce}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
