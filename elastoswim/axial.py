@@ -13,8 +13,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 from fractions import Fraction
 
-import jax.numpy as jnp
-
 from . import _poly
 from .fields.fluid import order_polys
 
@@ -38,15 +36,3 @@ def axial_field(variant: str, n: int, side: int) -> AxialField:
     """Order-n fluid field of a sphere at the origin, on the axis at ``C = side`` (+1 ahead, -1 behind)."""
     vr, vth, _ = order_polys(variant, n)
     return axial_of(vr, vth, side)
-
-
-def _laurent(terms, r):
-    out = jnp.zeros_like(r)
-    for m, c in terms:
-        out = out + float(c) * r**m
-    return out
-
-
-def faxen_on_axis(field: AxialField, r, faxen_coeff):
-    """``v_z + c Lap v_z`` of ``field`` at distance r (array) along its side of the axis."""
-    return _laurent(field.value, r) + faxen_coeff * _laurent(field.laplacian, r)

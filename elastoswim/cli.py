@@ -1,7 +1,7 @@
 """The ``elastoswim`` command line: ``ubar`` (the mean velocity and its gradient) and ``reproduce``.
 
 Exit status 0 on success, 2 on bad arguments (with a one-line reason). ``--json`` prints machine-readable
-output. The command owns its process, so it switches on 64-bit JAX before any array exists.
+output. The command starts its process in float64 (``JAX_ENABLE_X64=1``); it never changes jax.config.
 """
 
 from __future__ import annotations
@@ -18,13 +18,15 @@ from pathlib import Path
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
 
 
-def _enable_x64():
-    os.environ.setdefault("JAX_ENABLE_X64", "1")
+def _start_in_float64(argv) -> None:
+    """Re-start this command with ``JAX_ENABLE_X64=1`` if 64-bit JAX is off: the process then starts in
+    float64, as JAX recommends, and jax.config is never changed at run time."""
     import logging
 
     import jax
 
-    jax.config.update("jax_enable_x64", True)
+    if not jax.config.read("jax_enable_x64"):
+        os.execve(sys.executable, [sys.executable, "-m", "elastoswim", *argv], {**os.environ, "JAX_ENABLE_X64": "1"})
     # A failed check inside jit is reported once, as a one-line reason, not as JAX's callback traceback.
     logging.getLogger("jax._src.callback").setLevel(logging.CRITICAL)
 
@@ -49,7 +51,6 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _ubar(args) -> int:
-    _enable_x64()
     import elastoswim as es
 
     params = es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu))
@@ -83,7 +84,6 @@ def _reason(error: Exception) -> str:
 
 def report_table():
     """Rows ``(quantity, printed, paper variant, consistent variant, verdict)`` of the paper's numbers."""
-    _enable_x64()
     import jax.numpy as jnp
 
     import elastoswim as es
@@ -169,7 +169,10 @@ def _reproduce(args) -> int:
 
 
 def main(argv=None) -> int:
+    """The console entry point (``elastoswim`` and ``python -m elastoswim``)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv)
+    _start_in_float64(argv)
     return {"ubar": _ubar, "reproduce": _reproduce}[args.command](args)
 
 

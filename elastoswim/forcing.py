@@ -179,9 +179,6 @@ class Periodic(eqx.Module):
         return Periodic(self.fn, nu)
 
 
-Forcing = Sinusoid | Fourier | Periodic
-
-
 def cycle_mean(fn, period, points: int):
     """``(1/period) int_0^period fn(t) dt`` by the ``points``-point trapezoidal rule (exact for
     trigonometric polynomials of degree < points; spectrally accurate for smooth periodic fn)."""

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import elastoswim as es
-from elastoswim.axial import axial_field, faxen_on_axis
+from elastoswim.axial import axial_field
 from elastoswim.swimmer import SwimmerConfig, sphere_velocities, velocity_monomials
 
 
@@ -20,7 +20,9 @@ def test_axial_faxen_equals_autodiff(variant, n, side, rng):
         u = lambda x: es.fluid_velocity_term(x, 1.0, n, variant=variant)  # noqa: E731
         c = rng.uniform(0.0, 0.5)
         expected = es.faxen(u, x0, c)
-        got = faxen_on_axis(axial_field(variant, n, side), jnp.asarray(r), c)
+        field = axial_field(variant, n, side)
+        laurent = lambda terms: sum(float(k) * r**m for m, k in terms)  # noqa: E731
+        got = laurent(field.value) + c * laurent(field.laplacian)
         # Exact polynomial vs forward-over-forward autodiff: round-off only.
         np.testing.assert_allclose(got, expected[2], rtol=1e-12, atol=1e-15)
         np.testing.assert_allclose(expected[:2], 0.0, atol=1e-15)  # axisymmetric: no transverse part
