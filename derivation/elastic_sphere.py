@@ -15,7 +15,9 @@ scales as a power of f):
 
 Order n of the solid needs the fluid up to order n - 1; order n of the fluid needs u up to order n.
 ``balance="paper"`` swaps in the paper's formulation (material divergence of the Cauchy stress; traction
-``sigma N = eps sigma_f(X) N`` on the reference sphere) to show where the published numbers come from.
+``sigma N = eps sigma_f(X) N`` on the reference sphere at orders 1-2 and the printed s^(2)-perturbed
+rr and r-theta conditions at order 3; the paper's gauge ``u^(3)(0) = -(45/38) f^3 e_z``): it reproduces
+every printed solid field and shape, which shows where the published numbers come from.
 """
 
 from __future__ import annotations
@@ -38,6 +40,8 @@ XYZ = (x, y, z)
 RADIUS = sp.sqrt(x**2 + y**2 + z**2)
 E_Z = sp.Matrix([0, 0, 1])
 BODY_FORCE = sp.Rational(9, 2)
+# The paper's gauge of the O(eps^3) displacement, u^(3)(0) = -(45/38) f^3 e_z (NOTES section 2).
+PAPER_CENTRE_DISPLACEMENT3 = sp.Rational(-45, 38)
 ORDERS = 3
 
 
@@ -229,12 +233,24 @@ def solve_solid(us, qs, fluids, order, balance, body_force=True, degree=None):
     if balance == "piola":
         S = [taylor_at_deformed([fl.stress for fl in fluids], us, m, (3, 3)) for m in range(order)]
         rhs = sum((S[m] * FinvT[order - 1 - m] * N for m in range(order)), sp.zeros(3, 1))
+        a, b = vector_on_sphere(lhs - rhs)
+        equations += polynomial_equations(a, (z,)) + polynomial_equations(b, (z,))
+    elif order < 3:
+        # The paper's sigma_s^(n) e_r = sigma_f^(n-1) e_r on r = 1.
+        a, b = vector_on_sphere(lhs - fluids[order - 1].stress * N)
+        equations += polynomial_equations(a, (z,)) + polynomial_equations(b, (z,))
     else:
-        rhs = fluids[order - 1].stress * N
-    a, b = vector_on_sphere(lhs - rhs)
-    equations += polynomial_equations(a, (z,)) + polynomial_equations(b, (z,))
-    # Gauge: centroid at the origin.
-    equations.append(ball_integral(u_n[2]))
+        # The paper's O(eps^3) conditions: rr and r-theta components perturbed by its s^(2) (section 2).
+        sigma1 = -qs[1] * I + G[1] + G[1].T
+        s2 = paper_shape(us, 2)
+        for solid_part, fluid_part in zip(
+            _paper_perturbed_traction(stress, sigma1, s2), _paper_perturbed_traction(fluids[2].stress, fluids[0].stress, s2)
+        ):
+            equations += polynomial_equations(solid_part - fluid_part, (z,))
+    if balance == "paper" and order == 3:
+        equations.append(u_n[2].subs({x: 0, y: 0, z: 0}) - PAPER_CENTRE_DISPLACEMENT3)  # the paper's gauge
+    else:
+        equations.append(ball_integral(u_n[2]))  # gauge: B's centroid at the origin
     solution = sp.solve(equations, unknowns, dict=True)
     if len(solution) != 1:
         raise RuntimeError(f"order {order}: {len(solution)} solutions")
@@ -243,6 +259,40 @@ def solve_solid(us, qs, fluids, order, balance, body_force=True, degree=None):
     if missing:
         raise RuntimeError(f"order {order}: undetermined coefficients {missing}")
     return u_n.subs(solution).applyfunc(sp.expand), sp.expand(q_n.subs(solution))
+
+
+def _paper_perturbed_traction(upper, lower, s2):
+    """``[upper_rr + s2 d_r lower_rr - s2' lower_rt, upper_rt + s2 d_r lower_rt - s2' lower_tt]`` on r = 1
+    (``s2' = d s2/d theta``), the r-theta one divided by sin(theta): polynomials in z."""
+    X = sp.Matrix(XYZ)
+    radial = sum((sp.diff(lower, XYZ[i]) * X[i] for i in range(3)), sp.zeros(3, 3))
+    e_r, e_t = sp.Matrix([x, 0, z]), sp.Matrix([z, 0, -x])
+    sine = sp.sqrt(1 - z**2)
+
+    def component(tensor, a, b):
+        return sp.expand(meridian((a.T * tensor * b)[0]).subs(x, sine))
+
+    ds2 = -sine * sp.diff(s2, z)
+    rr = component(upper, e_r, e_r) + s2 * component(radial, e_r, e_r) - ds2 * component(lower, e_r, e_t)
+    rt = component(upper, e_r, e_t) + s2 * component(radial, e_r, e_t) - ds2 * component(lower, e_t, e_t)
+    return sp.expand(sp.simplify(rr)), sp.expand(sp.simplify(sp.expand(rt) / sine))
+
+
+def paper_shape(us, order):
+    """The paper's geometric relations on r = 1: ``s^(2) = u_r^(2) + (u_theta^(1))^2/2`` and
+    ``s^(3) = u_r^(3) + u_theta^(1) u_theta^(2)`` (without the angle shift, NOTES section 2), in z."""
+    sine = sp.sqrt(1 - z**2)
+
+    def parts(u):
+        radial = sp.expand(meridian(u[0] * x + u[2] * z).subs(x, sine))
+        polar = sp.expand(meridian(u[0] * z - u[2] * x).subs(x, sine))
+        return radial, polar
+
+    (_, t1), (r2, t2) = parts(us[1]), parts(us[2])
+    if order == 2:
+        return sp.expand(sp.simplify(r2 + t1**2 / 2))
+    r3, _ = parts(us[3])
+    return sp.expand(sp.simplify(r3 + t1 * t2))
 
 
 # ----------------------------------------------------------------------------- shape
@@ -322,11 +372,18 @@ def poly_source(poly) -> str:
 
 
 def derived_constants(orders: int = ORDERS, balance: str = "piola"):
-    """The derivation as the objects ``elastoswim.constants`` stores: solid Polys, shapes, U_2."""
+    """The derivation as the objects ``elastoswim.constants`` stores: solid Polys, shapes, U_2.
+
+    ``shape`` is the exact geometry of ``x = X + u(X)``; with the paper's balance, ``paper_shape`` adds
+    the shapes of the paper's own geometric relations (which omit the angle shift at O(eps^3)).
+    """
     result = derive(balance, orders)
     solid = {n: spherical_fields(result["displacement"][n], result["pressure"][n]) for n in range(1, orders + 1)}
     shapes = {n: to_poly(result["shape"][n]) for n in range(2, orders + 1)}
-    return {"solid": solid, "shape": shapes, "velocity2": Fraction(str(result["fluid"][2].translation))}
+    out = {"solid": solid, "shape": shapes, "velocity2": Fraction(str(result["fluid"][2].translation))}
+    if balance == "paper":
+        out["paper_shape"] = {n: to_poly(paper_shape(result["displacement"], n).subs(z, C_sym)) for n in range(2, orders + 1)}
+    return out
 
 
 def compare(orders: int = ORDERS) -> list[str]:
@@ -334,17 +391,20 @@ def compare(orders: int = ORDERS) -> list[str]:
     from elastoswim import constants
 
     problems = []
-    checks = [("piola", constants.CONSISTENT, orders), ("paper", constants.PAPER, min(orders, 2))]
-    for balance, stored, top in checks:
-        derived = derived_constants(top, balance)
+    for balance, stored in (("piola", constants.CONSISTENT), ("paper", constants.PAPER)):
+        derived = derived_constants(orders, balance)
         for n, fields in derived["solid"].items():
             if stored.solid.get(n) != fields:
                 problems.append(f"[{balance}] solid fields of order {n} differ from {stored.name}: {fields}")
-        for n, shape in derived["shape"].items():
+        for n, shape in derived.get("paper_shape", derived["shape"]).items():
             if stored.shape[n] != shape:
                 problems.append(f"[{balance}] s^({n}) differs from {stored.name}: {shape}")
         if derived["velocity2"] != stored.velocity2:
             problems.append(f"[{balance}] U_2 = {derived['velocity2']} differs from {stored.name}")
+    # The paper's fields with the exact geometry (the angle shift kept) give NOTES' s^(3).
+    exact = derived_constants(orders, "paper")["shape"].get(3)
+    if orders >= 3 and exact != constants.SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT:
+        problems.append(f"[paper] exact s^(3) of the paper's fields {exact} differs from NOTES")
     return problems
 
 
@@ -357,5 +417,5 @@ if __name__ == "__main__":
             print("    ),")
         sys.exit(0)
     problems = compare()
-    print("\n".join(problems) or "the derivation reproduces elastoswim.constants (consistent to O(eps^3), paper to O(eps^2))")
+    print("\n".join(problems) or "the derivation reproduces elastoswim.constants (both variants, to O(eps^3))")
     sys.exit(1 if problems else 0)

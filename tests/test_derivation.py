@@ -1,7 +1,7 @@
 """The sympy derivations regenerate the exact coefficients stored in elastoswim.constants.
 
 The shape-mode fields and the coupling coefficients (strain translation G_n, the squirmer) are derived
-in every run. The full elastic-sphere derivation (orders 1-3, both balances) takes minutes: it runs
+in every run. The full elastic-sphere derivation (orders 1-3, both balances) takes ~10 minutes: it runs
 with ``make derive`` or ``ELASTOSWIM_SLOW=1``; in every run its equations are checked instead by
 autodiff (tests/test_solid.py: Piola balance, det F = 1, Nanson traction, no-slip, centroid gauge).
 """
