@@ -87,7 +87,7 @@ def report_table():
     import jax.numpy as jnp
 
     import elastoswim as es
-    from elastoswim.constants import CONSISTENT, PAPER, STRESSLET3_PAPER
+    from elastoswim.constants import PAPER, STRESSLET3_PAPER, VARIANTS
 
     eps, L = 1e-3, 1e3  # small enough that each coefficient is read off to ~1e-6
 
@@ -98,7 +98,7 @@ def report_table():
         return float((1.0 - es.aspect_ratio(1.0, eps, variant=variant)) / eps**2)
 
     def p3(variant):
-        return float(CONSISTENT.shape[3].legendre().get(3, 0) if variant == "consistent" else PAPER.shape[3].legendre().get(3, 0))
+        return float(VARIANTS[variant].shape[3].legendre().get(3, 0))
 
     def ubar(variant, power):
         config = es.SwimmerConfig(variant=variant)

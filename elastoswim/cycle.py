@@ -16,6 +16,7 @@ Ubar is signed along e_z: positive when the swimmer moves to +z (towards B in th
 
 from __future__ import annotations
 
+from fractions import Fraction
 from functools import lru_cache, partial
 
 import equinox as eqx
@@ -31,6 +32,7 @@ from .swimmer import (
     SwimmerParams,
     _solve,
     length_actuation_force,
+    merge,
     sphere_velocities,
     velocity_monomials,
 )
@@ -68,8 +70,7 @@ def _swimming_velocity(f, separation, eps, config, rate=0.0):
 def closed_form_monomials(config: SwimmerConfig) -> Monomials:
     """Exact far-field ``Ubar = sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``)."""
     table_a, table_b = velocity_monomials(config.replace(far_field=True))
-    midpoint = {key: (table_a.get(key, 0) + table_b.get(key, 0)) / 2 for key in table_a.keys() | table_b.keys()}
-    return {key: c for key, c in midpoint.items() if c != 0}
+    return merge(table_a, table_b, Fraction(1, 2))
 
 
 def forcing_moments(params: SwimmerParams, config: SwimmerConfig):

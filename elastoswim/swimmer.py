@@ -37,6 +37,8 @@ from .axial import axial_field, axial_of
 from .constants import (
     AMBIENT_SHAPE2,
     CONSISTENT,
+    FAXEN_P2_AXIAL,
+    FAXEN_P2_LAPLACIAN,
     FAXEN_SPHERE,
     PAPER,
     SHAPE_MODES,
@@ -153,6 +155,12 @@ def _add(table: Monomials, n: int, k: int, laurent, scale) -> None:
         table[(n, k, m)] = table.get((n, k, m), 0) + scale * c
 
 
+def merge(a: Monomials, b: Monomials, scale=1) -> Monomials:
+    """``scale (a + b)``, zero terms dropped."""
+    out = {key: scale * (a.get(key, 0) + b.get(key, 0)) for key in a.keys() | b.keys()}
+    return {key: c for key, c in out.items() if c}
+
+
 def _far_field(*tables: Monomials) -> tuple[Monomials, ...]:
     """Keep, for each (n, k), only the slowest-decaying power of L over all the tables together
     (so a term of one sphere is never kept while its partner of the same power is dropped)."""
@@ -192,12 +200,19 @@ def _b_field_at_a(config: "SwimmerConfig", faxen) -> Monomials:
     return on_a
 
 
-def _paper_couplings(config: "SwimmerConfig", faxen):
-    on_a = _b_field_at_a(config, faxen)
+def _a_field_at_b(config: "SwimmerConfig", faxen):
+    """B in A's rigid field (B sits at C = +s in A's frame) with ``1 + (1/6) Lap``; returns the table and
+    the axial field for the corrections of each variant."""
+    rigid = axial_field(config.variant, 0, config.orientation)
     on_b: Monomials = {}
-    rigid = axial_field(config.variant, 0, config.orientation)  # B sits at C = +s in A's frame
     _add(on_b, 0, 1, rigid.value, 1)
     _add(on_b, 0, 1, rigid.laplacian, faxen)
+    return on_b, rigid
+
+
+def _paper_couplings(config: "SwimmerConfig", faxen):
+    on_a = _b_field_at_a(config, faxen)
+    on_b, rigid = _a_field_at_b(config, faxen)
     if config.order >= 2 and config.faxen:
         _add(on_b, 2, 3, rigid.laplacian, PAPER.faxen_b2)  # f_A f_B^2 = f^3
     return on_a, on_b
@@ -206,15 +221,13 @@ def _paper_couplings(config: "SwimmerConfig", faxen):
 def _consistent_couplings(config: "SwimmerConfig", faxen):
     s = config.orientation
     on_a = _b_field_at_a(config, faxen)
-    on_b: Monomials = {}
-    rigid = axial_field(config.variant, 0, s)
+    on_b, rigid = _a_field_at_b(config, faxen)
     # A's flow along the axis at B: v_z(z_A + s L) = value(L), so E_zz = s value'(L), d_zz v_z = value''(L).
     strain = tuple((m, s * c) for m, c in _derivative(rigid.value))
     curvature = _derivative(_derivative(rigid.value))
-    # Faxen law of B's P2 shape delta: v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v.
-    shape_faxen = _sum(_scale(rigid.laplacian, -faxen), _scale(curvature, Fraction(1, 2) if config.faxen else 0))
-    _add(on_b, 0, 1, rigid.value, 1)
-    _add(on_b, 0, 1, rigid.laplacian, faxen)
+    # Faxen law of B's P2 shape delta, per delta: (-1/6) Lap v + (1/2) d_zz v (faxen.faxen_deformed).
+    shape_faxen = _sum(_scale(rigid.laplacian, FAXEN_P2_LAPLACIAN), _scale(curvature, FAXEN_P2_AXIAL))
+    shape_faxen = shape_faxen if config.faxen else ()
     if config.order >= 2:
         delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2
         _add(on_b, 2, 3, shape_faxen, delta_self)  # f_A f_B^2 = f^3
@@ -259,13 +272,12 @@ def velocity_monomials(config: "SwimmerConfig") -> tuple[Monomials, Monomials]:
     on_a, on_b = couplings(config, faxen)
     if config.far_field:
         on_a, on_b = _far_field(on_a, on_b)
-    merge = lambda a, b: {k: a.get(k, 0) + b.get(k, 0) for k in a.keys() | b.keys()}  # noqa: E731
     return merge(self_a, on_a), merge(self_b, on_b)
 
 
 @lru_cache(maxsize=None)
-def rate_monomials(config: "SwimmerConfig") -> tuple[dict, dict]:
-    """The sliding-surface terms ``(U_A, U_B)`` as ``{(n, m): c}``, meaning ``c eps^n (df/dt) L^m``.
+def rate_monomials(config: "SwimmerConfig") -> tuple[Monomials, Monomials]:
+    """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.
 
     Empty unless variant "consistent" with ``sliding``: B1 = eps (df_B/dt) u_theta^(1)/sin on r = 1.
     """
@@ -273,14 +285,12 @@ def rate_monomials(config: "SwimmerConfig") -> tuple[dict, dict]:
         return {}, {}
     b1 = CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), 0)  # u_theta^(1)/sin at r = 1: 1/2
     squirmer = axial_of(SQUIRMER_VR, SQUIRMER_VTH, -config.orientation)
-    faxen = FAXEN_SPHERE if config.faxen else 0
-    on_a: dict = {}
-    for m, c in _sum(squirmer.value, _scale(squirmer.laplacian, faxen)):
-        on_a[(1, m)] = -b1 * c  # df_B/dt = -df/dt
-    if config.far_field and on_a:
-        top = max(m for _, m in on_a)
-        on_a = {k: c for k, c in on_a.items() if k[1] == top}
-    return on_a, {(1, 0): -b1 * SQUIRMER_TRANSLATION}
+    on_a: Monomials = {}
+    _add(on_a, 1, 1, squirmer.value, -b1)  # df_B/dt = -df/dt
+    _add(on_a, 1, 1, squirmer.laplacian, -b1 * (FAXEN_SPHERE if config.faxen else 0))
+    if config.far_field:
+        (on_a,) = _far_field(on_a)
+    return merge(on_a, {}), {(1, 1, 0): -b1 * SQUIRMER_TRANSLATION}
 
 
 def evaluate_monomials(table: Monomials, f, separation, eps):
@@ -297,13 +307,9 @@ def sphere_velocities(f, separation, eps, config: "SwimmerConfig", rate=0.0):
     ``rate`` at separation L (arrays; ``rate`` only matters with sliding in variant "consistent")."""
     table_a, table_b = velocity_monomials(config)
     rate_a, rate_b = rate_monomials(config)
-    u_a = evaluate_monomials(table_a, f, separation, eps) + _evaluate_rate(rate_a, rate, separation, eps)
-    u_b = evaluate_monomials(table_b, f, separation, eps) + _evaluate_rate(rate_b, rate, separation, eps)
+    u_a = evaluate_monomials(table_a, f, separation, eps) + evaluate_monomials(rate_a, rate, separation, eps)
+    u_b = evaluate_monomials(table_b, f, separation, eps) + evaluate_monomials(rate_b, rate, separation, eps)
     return u_a, u_b
-
-
-def _evaluate_rate(table, rate, separation, eps):
-    return sum((float(c) * eps**n * rate * separation**m for (n, m), c in sorted(table.items())), 0.0)
 
 
 class Trajectory(eqx.Module):

@@ -15,6 +15,11 @@ import jax  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
 
+import jax.numpy as jnp  # noqa: E402
+import numpy as np  # noqa: E402
+
+import elastoswim as es  # noqa: E402
+
 
 def parse_args(description: str) -> argparse.Namespace:
     """``--quick`` (coarse, for the test suite) and ``--out DIR`` (created if missing)."""
@@ -29,3 +34,10 @@ def parse_args(description: str) -> argparse.Namespace:
 def save(fig, path: Path) -> None:
     fig.savefig(path, dpi=150, bbox_inches="tight")
     print(f"wrote {path}")
+
+
+def mean_velocity_batch(method: str, eps, L, nu: float, config=None):
+    """Ubar of the sinusoid ``sin(nu t)`` over paired arrays eps, L: one vmapped, jit-compiled call."""
+    config = es.SwimmerConfig() if config is None else config
+    fn = jax.vmap(lambda e, l: es.mean_velocity(es.SwimmerParams(e, l, es.Sinusoid(nu)), method, config))
+    return np.asarray(fn(jnp.asarray(eps), jnp.asarray(L)))

@@ -6,23 +6,14 @@ L(t) varying) and the fixed-L quadrature of the full first-reflection fields.
 
 from __future__ import annotations
 
-from _common import parse_args, save
+from _common import mean_velocity_batch, parse_args, save
 
-import jax
-import jax.numpy as jnp
 import matplotlib.pyplot as plt
 from matplotlib.ticker import NullFormatter
 import numpy as np
 
-import elastoswim as es
 
 NU = 10.0
-
-
-def batch(method, eps, L):
-    """Ubar over paired arrays eps, L: one vmapped, jit-compiled call per method."""
-    fn = jax.vmap(lambda e, l: es.mean_velocity(es.SwimmerParams(e, l, es.Sinusoid(NU)), method))
-    return np.asarray(fn(jnp.asarray(eps), jnp.asarray(L)))
 
 
 def main() -> None:
@@ -36,10 +27,10 @@ def main() -> None:
     panels = [(axes[0], eps, np.full(n, 10.0), fine_eps, np.full(100, 10.0), eps, r"$\epsilon$", r"$L = 10$"),
               (axes[1], np.full(n, 0.1), Ls, np.full(100, 0.1), fine_L, Ls, r"$L$", r"$\epsilon = 0.1$")]
     for ax, e, l, fe, fl, x, label, fixed in panels:
-        ax.loglog(fe if label == r"$\epsilon$" else fl, batch("closed", fe, fl), "-", color="C3",
+        ax.loglog(fe if label == r"$\epsilon$" else fl, mean_velocity_batch("closed", fe, fl, NU), "-", color="C3",
                   label=r"closed form $\frac{24993}{136192}\epsilon^3/L^2$")
-        ax.loglog(x, batch("quadrature", e, l), "s", mfc="none", color="C0", label="quadrature, full fields")
-        ax.loglog(x, batch("ode", e, l), "o", color="k", ms=4, label=rf"ODE, $\nu = {NU:g}$")
+        ax.loglog(x, mean_velocity_batch("quadrature", e, l, NU), "s", mfc="none", color="C0", label="quadrature, full fields")
+        ax.loglog(x, mean_velocity_batch("ode", e, l, NU), "o", color="k", ms=4, label=rf"ODE, $\nu = {NU:g}$")
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(label)
         ax.set_ylabel(r"$\bar U$")

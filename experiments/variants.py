@@ -6,10 +6,8 @@ strain); points: the ODE over one cycle (finite stroke, force actuation), nu = 2
 
 from __future__ import annotations
 
-from _common import parse_args, save
+from _common import mean_velocity_batch, parse_args, save
 
-import jax
-import jax.numpy as jnp
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.ticker import NullFormatter
@@ -21,9 +19,7 @@ STYLE = {"paper": "C3", "consistent": "C0"}
 
 
 def batch(method, variant, eps, L):
-    config = es.SwimmerConfig(variant=variant)
-    fn = jax.vmap(lambda e, l: es.mean_velocity(es.SwimmerParams(e, l, es.Sinusoid(NU)), method, config))
-    return np.asarray(fn(jnp.asarray(eps), jnp.asarray(L)))
+    return mean_velocity_batch(method, eps, L, NU, es.SwimmerConfig(variant=variant))
 
 
 def main() -> None:

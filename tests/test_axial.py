@@ -47,3 +47,19 @@ def test_sphere_velocities_match_the_paper_recipe(rng):
         u_b = es.sphere_velocity(f_b, eps) + es.faxen_paper_elastic(v_a, x_b, f_b, eps)[2]
         got = sphere_velocities(jnp.asarray(f), jnp.asarray(L), jnp.asarray(eps), SwimmerConfig())
         np.testing.assert_allclose(got, (u_a, u_b), rtol=1e-12, atol=1e-15)
+
+
+def test_consistent_velocities_match_the_autodiff_operators(rng):
+    """Variant "consistent" to O(eps^2) without the A-induced couplings: A in B's consistent field with
+    Faxen's law, B in A's rigid field with the Faxen law of its own P2 shape (``faxen_deformed``)."""
+    config = SwimmerConfig(variant="consistent", order=2, deformation=False, strain=False, sliding=False)
+    for f, L, eps in zip(rng.uniform(-1, 1, 3), rng.uniform(3, 20, 3), rng.uniform(0, 0.3, 3)):
+        f_a, f_b = f, -f
+        x_a, x_b = jnp.zeros(3), jnp.array([0.0, 0.0, L])
+        v_b = lambda x: es.fluid_velocity(x - x_b, f_b, eps, variant="consistent", order=2)  # noqa: E731
+        v_a = lambda x: es.fluid_velocity(x - x_a, f_a, eps, order=0)  # noqa: E731
+        delta = -37 / 76 * eps**2 * f_b**2  # s^(2) = delta P2
+        u_a = f_a + es.faxen_rigid(v_b, x_a)[2]
+        u_b = es.sphere_velocity(f_b, eps, variant="consistent") + es.faxen_deformed(v_a, x_b, delta)
+        got = sphere_velocities(jnp.asarray(f), jnp.asarray(L), jnp.asarray(eps), config)
+        np.testing.assert_allclose(got, (u_a, u_b), rtol=1e-12, atol=1e-15)
