@@ -7,11 +7,17 @@ Elfring), in two variants: ``"paper"`` (as published, printed slips mended) and 
 
 from . import constants as constants
 from . import two_sphere as two_sphere
+from ._validate import DriftWarning as DriftWarning
 from ._validate import ExpansionWarning as ExpansionWarning
+from ._validate import FirstReflectionWarning as FirstReflectionWarning
 from ._validate import Float64Required as Float64Required
+from ._validate import ModelError as ModelError
+from ._validate import ModelWarning as ModelWarning
 from .choose import MethodChoice as MethodChoice
 from .choose import choose_method as choose_method
 from .cycle import METHODS as METHODS
+from .cycle import MeanRates as MeanRates
+from .cycle import mean_rates as mean_rates
 from .cycle import mean_velocity as mean_velocity
 from .cycle import mean_velocity_grad as mean_velocity_grad
 from .design import Constraints as Constraints

@@ -13,6 +13,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Mapping
 
+import jax
 import jax.numpy as jnp
 
 
@@ -190,24 +191,38 @@ def is_regular(terms: CartesianTerms) -> bool:
     return all(k >= 0 and k % 2 == 0 for k, _ in terms)
 
 
+def _radius(x):
+    """``|x|`` over the last axis without overflow for huge points: scaled by ``max |x_i|``, held
+    constant under differentiation (the scaled norm is then exactly |x| to every derivative order)."""
+    scale = jax.lax.stop_gradient(jnp.max(jnp.abs(x), axis=-1))
+    scale = jnp.where(scale > 0, scale, 1.0)
+    return scale * jnp.sqrt(jnp.sum((x / scale[..., None]) ** 2, axis=-1))
+
+
 def evaluate(terms: CartesianTerms, x):
-    """Evaluate ``sum c r^k z^n`` at Cartesian points ``x`` of shape (..., 3)."""
-    r2 = jnp.sum(x * x, axis=-1)
+    """Evaluate ``sum c r^k z^n`` at Cartesian points ``x`` of shape (..., 3).
+
+    Regular terms (even k >= 0) as polynomials in ``(|x|^2, z)``; the others as ``r^(k + n) C^n`` with
+    ``C = z/r``, so no power of a large r or z overflows before the decay of the field is applied.
+    """
     z = x[..., 2]
-    regular = is_regular(terms)
-    r = None if regular else jnp.sqrt(r2)
-    out = jnp.zeros_like(r2)
+    out = jnp.zeros_like(z)
+    if is_regular(terms):
+        r2 = jnp.sum(x * x, axis=-1)
+        for (k, n), c in sorted(terms.items()):
+            out = out + float(c) * r2 ** (k // 2) * z**n
+        return out
+    r = _radius(x)
+    cosine = z / r
     for (k, n), c in sorted(terms.items()):
-        radial = r2 ** (k // 2) if regular else r**k
-        out = out + float(c) * radial * z**n
+        out = out + float(c) * r ** (k + n) * cosine**n
     return out
 
 
 def evaluate_vector(alpha: CartesianTerms, beta: CartesianTerms, x):
     """Evaluate ``alpha x + beta e_z`` at points ``x`` of shape (..., 3); returns (..., 3)."""
     a = evaluate(alpha, x)[..., None]
-    b = evaluate(beta, x)
-    return a * x + jnp.zeros_like(x).at[..., 2].set(b)
+    return (a * x).at[..., 2].add(evaluate(beta, x))
 
 
 def evaluate_in_c(poly: Poly, c):

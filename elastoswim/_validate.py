@@ -1,12 +1,18 @@
-"""Input checks shared by the public functions: precision, variants, orders, domains.
+"""Input checks shared by the public functions: precision, variants, orders, domains, and readable errors.
 
-Static properties (dtype, variant, order) raise Python errors at trace time; properties of traced
-values (eps < 0, a point outside a field's domain) raise through ``equinox.error_if``, which works
-under ``jit``, ``vmap`` and ``grad``.
+Static properties (dtype, variant, order) raise Python errors at trace time. Properties of traced values
+(eps < 0, a point outside a field's domain, an overflow) raise through ``equinox.error_if``, which works
+under ``jit``, ``vmap`` and ``grad``. A check is attached to the *result* it guards (``guard``), so it
+cannot be dropped as dead code when the checked value does not reach the result (e.g. eps at order 0).
+At the public entry points ``readable`` turns the runtime's wrapped report into a ``ModelError`` whose
+message is the reason itself.
 """
 
 from __future__ import annotations
 
+import functools
+import math
+import re
 import warnings
 
 import equinox as eqx
@@ -27,6 +33,27 @@ class Float64Required(TypeError):
     """Raised when a precision-critical function would compute in less than float64."""
 
 
+class ModelError(ValueError):
+    """Bad input, or a state the model cannot handle (contact, a failed solve, an overflow). Raised at the
+    call with the reason as its message, also when the check runs inside compiled code."""
+
+
+class ModelWarning(UserWarning):
+    """The result is computed, but where the model is doubtful: the base of elastoswim's warnings."""
+
+
+class ExpansionWarning(ModelWarning):
+    """The eps-expansion is used where its first neglected term is not small."""
+
+
+class FirstReflectionWarning(ModelWarning):
+    """The spheres are close enough for the first reflection's pair mobility to be off by > 1 %."""
+
+
+class DriftWarning(ModelWarning):
+    """Under force actuation the separation drifts secularly: the stroke does not repeat."""
+
+
 _X64_HELP = (
     "elastoswim computes in float64 only (the swimming drift is ~1e-6 of the stroke; float32 "
     "cannot hold it). Enable 64-bit JAX at program start, before any array is created: "
@@ -35,27 +62,41 @@ _X64_HELP = (
 )
 
 
+def _dtype(value):
+    if hasattr(value, "dtype"):  # arrays carry their dtype (cheap: this runs on every eager call)
+        return np.dtype(value.dtype)
+    if isinstance(value, (list, tuple)):
+        return np.asarray(value).dtype
+    return jnp.result_type(value)  # Python scalars are weak-typed
+
+
 def require_float64(*values, where: str) -> None:
     """Raise ``Float64Required`` unless x64 is on and no floating input is narrower than float64."""
     if not jax.config.read("jax_enable_x64"):
         raise Float64Required(f"{where}: 64-bit JAX is disabled. {_X64_HELP}")
     for value in values:
-        # Arrays carry their dtype (cheap: this runs on every eager call); Python scalars are weak-typed.
-        dtype = np.dtype(value.dtype) if hasattr(value, "dtype") else jnp.result_type(value)
+        dtype = _dtype(value)
         if jnp.issubdtype(dtype, jnp.inexact) and jnp.finfo(dtype).bits < 64:
             raise Float64Required(f"{where}: got a {dtype} input. {_X64_HELP}")
 
 
-def as_float64(value, where: str):
-    """``value`` as a float64 array; ``Float64Required`` if x64 is off or ``value`` is a narrower float."""
+def as_real(value, where: str):
+    """``value`` as a float64 array: integers and booleans are promoted (so an integer point is not
+    truncated), lists become arrays; ``Float64Required`` for a narrower float, ``TypeError`` for complex."""
     require_float64(value, where=where)
+    dtype = _dtype(value)
+    if jnp.issubdtype(dtype, jnp.complexfloating):
+        raise TypeError(f"{where}: expected real numbers, got {dtype}")
+    if not (jnp.issubdtype(dtype, jnp.number) or jnp.issubdtype(dtype, jnp.bool_)):
+        raise TypeError(f"{where}: expected numbers, got {dtype}")
     return jnp.asarray(value, dtype=jnp.float64)
+
 
 
 def variant_coefficients(variant: str) -> Coefficients:
     try:
         return VARIANTS[variant]
-    except KeyError:
+    except (KeyError, TypeError):
         raise ValueError(f"unknown variant {variant!r}; choose one of {sorted(VARIANTS)}") from None
 
 
@@ -65,19 +106,19 @@ def check_order(order: int, lowest: int = 0, highest: int = 3) -> int:
     return order
 
 
-def check_eps(eps):
-    eps = jnp.asarray(eps)
-    return eqx.error_if(eps, ~(eps >= 0) | ~jnp.isfinite(eps), "eps must be finite and >= 0")
+# A failure is ``(predicate, message)``: the predicate is true where the input is bad.
 
 
-def check_finite(value, name: str):
-    value = jnp.asarray(value)
-    return eqx.error_if(value, ~jnp.all(jnp.isfinite(value)), f"{name} must be finite")
+def eps_failure(eps):
+    return ~jnp.all((eps >= 0) & jnp.isfinite(eps)), "eps must be finite and >= 0"
 
 
-def check_points(x, *, inside: bool, what: str):
-    """Error unless every point of ``x`` (shape (..., 3)) lies in the field's domain."""
-    x = jnp.asarray(x)
+def finite_failure(value, name: str):
+    return ~jnp.all(jnp.isfinite(value)), f"{name} must be finite"
+
+
+def point_failures(x, *, inside: bool, what: str):
+    """Failures unless every point of ``x`` (shape (..., 3)) is finite and in the field's domain."""
     if x.shape[-1:] != (3,):
         raise ValueError(f"{what}: points must have shape (..., 3), got {x.shape}")
     r2 = jnp.sum(x * x, axis=-1)
@@ -87,30 +128,75 @@ def check_points(x, *, inside: bool, what: str):
     else:
         bad = ~(r2 >= (1 - DOMAIN_SLACK) ** 2)
         msg = f"{what} is defined in the fluid, r >= 1 (the reference sphere's outside)"
-    return eqx.error_if(x, jnp.any(bad), msg)
+    return [finite_failure(x, f"{what}: points"), (jnp.any(bad), msg)]
+
+
+def overflow_failure(value, where: str):
+    return ~jnp.all(jnp.isfinite(value)), f"{where}: the result overflows float64 (inputs too large for the model)"
+
+
+def guard(value, *failures):
+    """``value`` carrying an error (raised under jit too) for each ``(predicate, message)`` that holds."""
+    for predicate, message in failures:
+        value = eqx.error_if(value, predicate, message)
+    return value
+
+
+def check_eps(eps):
+    eps = jnp.asarray(eps)
+    return guard(eps, eps_failure(eps))
+
+
+def check_finite(value, name: str):
+    value = jnp.asarray(value)
+    return guard(value, finite_failure(value, name))
+
+
+def _runtime_message(error: Exception) -> str:
+    """The reason inside equinox's runtime report (the text after its class name, before the advice)."""
+    match = re.search(r"EquinoxRuntimeError: (.*?)(?:\n\s*\n|\n-{3,}|$)", str(error), flags=re.S)
+    return match.group(1).strip() if match else str(error).strip()
+
+
+def readable(fn):
+    """Public entry points: a check that fails inside compiled code raises ``ModelError(reason)``, not the
+    runtime's multi-line report."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except eqx.EquinoxRuntimeError as error:
+            raise ModelError(_runtime_message(error)) from None
+
+    return wrapper
+
+
+def is_concrete(*values) -> bool:
+    """True when no value is a tracer (an eager call: warnings and host-side checks are possible)."""
+    return not any(isinstance(x, jax.core.Tracer) for x in jax.tree.leaves(values))
 
 
 def _expansion_message(size: float, order: int, where: str) -> str | None:
-    if not size >= 0:  # negative or NaN input gets its own error
+    if not size >= 0 or not math.isfinite(size):  # negative, NaN or inf input gets its own error
         return None
-    estimate = size ** (order + 1)
-    if not estimate > EXPANSION_WARN:
+    # In logs: (eps |f|)^(order + 1) overflows for eps |f| > ~1e77.
+    log_estimate = (order + 1) * math.log10(size) if size > 0 else -math.inf
+    if not log_estimate > math.log10(EXPANSION_WARN):
         return None
+    estimate = f"{10 ** log_estimate:.1e}" if log_estimate < 300 else f"1e{log_estimate:.0f}"
     return (
         f"{where}: eps*|f| = {size:.3g} is large for an expansion truncated at O(eps^{order}); "
-        f"the first neglected term is estimated at ~{estimate:.1e} relative to the leading one."
+        f"the first neglected term is estimated at ~{estimate} relative to the leading one."
     )
 
 
 def warn_expansion(f, eps, order: int, where: str) -> None:
     """Warn (for concrete inputs only) when the eps-expansion truncated at ``order`` is doubtful."""
-    if isinstance(f, jax.core.Tracer) or isinstance(eps, jax.core.Tracer):
+    if not is_concrete(f, eps):
         return  # traced values cannot be inspected; only eager calls warn
-    size = float(np.max(np.abs(np.asarray(f)))) * float(np.max(np.asarray(eps)))
+    with np.errstate(over="ignore", invalid="ignore"):
+        size = float(np.max(np.abs(np.asarray(f, dtype=np.float64)))) * float(np.max(np.asarray(eps, dtype=np.float64)))
     message = _expansion_message(size, order, where)
     if message:
         warnings.warn(message, ExpansionWarning, stacklevel=3)
-
-
-class ExpansionWarning(UserWarning):
-    """The eps-expansion is used where its first neglected term is not small."""

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 from ._validate import ExpansionWarning
 from .cycle import METHODS, mean_velocity
-from .swimmer import SwimmerConfig, SwimmerParams
+from .swimmer import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams
 
 # Bound on what the "stroke" quadrature leaves, per d^2 |Ubar| (module docstring).
 STROKE_REMAINDER = 0.5
@@ -97,7 +97,7 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
     # errors are measured from it with their signs (the far-field and stroke errors of "closed" may cancel).
     remainder = ROUNDOFF * params.forcing.peak()
     # the quadrature's own resolution: halving its points (spectral for smooth forcing, so an upper bound)
-    coarse = ubar("stroke", quadrature_points=max(config.quadrature_points // 2, 2))
+    coarse = ubar("stroke", quadrature_points=max(config.quadrature_points // 2, MIN_QUADRATURE_POINTS))
     remainder += abs(coarse - stroke)
     if config.actuation == "force":
         d = abs(stroke / quadrature - 1) if quadrature else 1.0

@@ -17,48 +17,71 @@
   ``choose.py``.
 - ``"ode"``: the net midpoint displacement over ``config.cycles`` periods of the ODE (finite stroke).
 
+Under length actuation the force is the internal force that holds the prescribed length; "closed"
+then takes the moments of that force, from the series reversion (in eps, to the model's order) of the
+pair's stroke rate at fixed L with its full first-reflection mobility ``g(L)`` (the far field of the
+swimming terms is kept, not of the actuation: ``g(L)`` is O(1/L) from 1 and would be a large error).
+
+Each method also gives the separation's secular rate ``d<L>/dt`` (``mean_rates``): zero under length
+actuation (the stroke is prescribed), and generally not zero under force actuation, where the stroke
+does not repeat; ``mean_velocity`` warns (``DriftWarning``) when it rivals Ubar.
+
 Ubar is signed along e_z: positive when the swimmer moves to +z (towards B in the paper's layout).
 """
 
 from __future__ import annotations
 
+import warnings
 from fractions import Fraction
 from functools import lru_cache, partial
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 
-from ._validate import require_float64, warn_expansion
-from .forcing import Fourier, Sinusoid, cycle_mean
-from .two_sphere import warn_first_reflection
+from ._validate import DriftWarning, guard, is_concrete, overflow_failure, readable, require_float64, warn_expansion
+from .forcing import Sinusoid, cycle_mean
 from .swimmer import (
     CONTACT,
     Monomials,
     SwimmerConfig,
     SwimmerParams,
+    _far_field,
     _solve,
     driving_force,
+    evaluate_monomials,
     leaf_at,
     mean_velocity_sensitivities,
     merge,
-    prescribed_separation,
     params_leaf,
+    prescribed_separation,
+    sliding_shift_monomials,
     sphere_velocities,
     velocity_monomials,
 )
+from .two_sphere import warn_first_reflection
 
 # In order of cost.
 METHODS = ("closed", "quadrature", "stroke", "ode")
 # The instantaneous swimming velocity is a polynomial of degree <= 4 in f (order 3: eps^3 f_B^4).
 MOMENTS = 4
+# DriftWarning when |d<L>/dt| under force actuation exceeds this fraction of |Ubar| (plus round-off).
+DRIFT_WARN = 1e-2
+
+
+class MeanRates(eqx.Module):
+    """Cycle means of one run (units of U_ch): ``velocity`` Ubar of the midpoint along e_z, and
+    ``separation`` the secular rate d<L>/dt (zero under length actuation; under force actuation the
+    stroke does not repeat when it is not zero)."""
+
+    velocity: jax.Array
+    separation: jax.Array
 
 
 def quadrature_points(params: SwimmerParams, config: SwimmerConfig) -> int:
-    """Points per period: enough to be exact for the degree-4 trigonometric integrands of a Fourier forcing."""
-    if isinstance(params.forcing, Fourier):
-        return max(config.quadrature_points, 4 * params.forcing.harmonics + 1)
-    return config.quadrature_points
+    """Points per period: the configuration's, or more where the forcing needs them to be exact."""
+    return max(config.quadrature_points, params.forcing.quadrature_minimum)
 
 
 def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
@@ -73,11 +96,24 @@ def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
     )
 
 
+def _stroke_rate(table_a: Monomials, table_b: Monomials, orientation: int) -> Monomials:
+    return merge(table_b, {key: -c for key, c in table_a.items()}, orientation)
+
+
 @lru_cache(maxsize=None)
-def closed_form_monomials(config: SwimmerConfig) -> Monomials:
-    """Exact far-field ``Ubar = sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``)."""
+def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
+    """Exact far-field cycle means ``sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``): of the
+    midpoint velocity and of the stroke rate ``s (U_B - U_A)`` (force actuation: with the drift of the
+    sliding surface's displacement, ``<dD_0/dL shift>``, ``D_0`` the rigid stroke rate)."""
     table_a, table_b = velocity_monomials(config.replace(far_field=True))
-    return merge(table_a, table_b, Fraction(1, 2))
+    rigid = {key: c for key, c in _stroke_rate(*velocity_monomials(config), config.orientation).items() if key[0] == 0}
+    drift = dict(_stroke_rate(table_a, table_b, config.orientation))
+    for (_, _, m1), c1 in rigid.items():  # (0, 1, m1) d/dL times the shift (1, 1, m2): <f (f - f(0))> = <f^2>
+        for (_, _, m2), c2 in sliding_shift_monomials(config).items():
+            if m1:
+                drift[(1, 2, m1 - 1 + m2)] = drift.get((1, 2, m1 - 1 + m2), 0) + m1 * c1 * c2
+    (drift,) = _far_field(drift)
+    return merge(table_a, table_b, Fraction(1, 2)), merge(drift, {})
 
 
 def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
@@ -89,11 +125,48 @@ def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
     return cycle_mean(lambda t: forcing(t) ** powers, forcing.period, quadrature_points(params, config))
 
 
+def _in_powers_of_f(table: Monomials, eps, separation):
+    """``[d_0, ..., d_4]`` with ``sum c eps^n f^k L^m = sum_k d_k f^k`` (arrays)."""
+    out = [jnp.zeros_like(separation) for _ in range(MOMENTS + 1)]
+    for (n, k, m), c in sorted(table.items()):
+        out[k] = out[k] + float(c) * eps**n * separation**m
+    return out
+
+
+def _truncated_product(a, b, degree):
+    return [sum(a[i] * b[j - i] for i in range(j + 1)) for j in range(degree + 1)]
+
+
+def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
+    """``f = sum_j a_j y^j`` (j <= order + 1) solving ``s (U_B - U_A)(f) = y`` at the rest separation: the
+    reversion of the stroke-rate polynomial ``sum_k d_k f^k`` (Lagrange inversion; ``d_k = O(eps^(k-1))``,
+    so the truncation at ``y^(order + 1)`` keeps every term of the model's order in eps)."""
+    table_a, table_b = velocity_monomials(config)
+    stroke = _stroke_rate(table_a, table_b, config.orientation)
+    d1, d2, d3, d4 = _in_powers_of_f(stroke, params.eps, params.L)[1:]
+    series = [jnp.zeros_like(d1), 1 / d1, -d2 / d1**3, (2 * d2**2 - d1 * d3) / d1**5,
+              (5 * d1 * d2 * d3 - 5 * d2**3 - d1**2 * d4) / d1**7]
+    return series[: config.order + 2]
+
+
 def _closed(params, config):
+    """``(Ubar, d<L>/dt)`` from the forcing's moments (module docstring)."""
+    midpoint, stroke_rate = closed_form_monomials(config)
+    if config.actuation == "force":
+        moments = forcing_moments(params, config)
+        means = [sum((float(c) * params.eps**n * moments[k] * params.L**m for (n, k, m), c in sorted(table.items())),
+                     jnp.zeros_like(params.L)) for table in (midpoint, stroke_rate)]
+        return means[0], means[1]
+    # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j.
+    degree = config.order + 1
+    force = _internal_force_series(params, config)
+    power, velocity = [jnp.ones_like(params.L)] + [jnp.zeros_like(params.L)] * degree, [jnp.zeros_like(params.L)] * (degree + 1)
+    for w in _in_powers_of_f(midpoint, params.eps, params.L)[1:degree + 1]:
+        power = _truncated_product(power, force, degree)  # f^k as a series in y
+        velocity = [v + w * q for v, q in zip(velocity, power)]
     moments = forcing_moments(params, config)
-    return sum(
-        float(c) * params.eps**n * moments[k] * params.L**m for (n, k, m), c in sorted(closed_form_monomials(config).items())
-    )
+    ubar = sum(velocity[j] * (-2.0 * config.orientation) ** j * moments[j] for j in range(1, degree + 1))
+    return ubar, jnp.zeros_like(ubar)
 
 
 def stroke_mobility(separation, config: SwimmerConfig):
@@ -106,37 +179,46 @@ def stroke_mobility(separation, config: SwimmerConfig):
 def _quadrature(params, config, along_stroke=False):
     forcing, s = params.forcing, config.orientation
     mobility = stroke_mobility(params.L, config)
+    shift = sliding_shift_monomials(config)
 
-    def velocity(t):
+    def rates(t):
         f, rate = driving_force(t, params, config, stroke=along_stroke)
-        if not along_stroke:
-            separation = params.L
-        elif config.actuation == "force":  # the leading-order stroke, linearised about L
-            separation = params.L - 2 * s * mobility * forcing.integral(t)
+        if config.actuation == "length":
+            separation = prescribed_separation(t, params.L, forcing, config) if along_stroke else params.L
         else:
-            separation = prescribed_separation(t, params.L, forcing, config)
+            # the leading-order stroke linearised about L (or none), and the sliding surface's O(eps) shift
+            separation = params.L - 2 * s * mobility * forcing.integral(t) if along_stroke else params.L
+            separation = separation + evaluate_monomials(shift, f - forcing(0.0), params.L, params.eps)
         u_a, u_b = sphere_velocities(f, separation, params.eps, config, rate)
-        return (u_a + u_b) / 2
+        return jnp.stack([(u_a + u_b) / 2, s * (u_b - u_a)])
 
-    return cycle_mean(velocity, forcing.period, quadrature_points(params, config))
+    ubar, drift = cycle_mean(rates, forcing.period, quadrature_points(params, config))
+    return ubar, drift if config.actuation == "force" else jnp.zeros_like(drift)
 
 
 def _ode(params, config):
     ts, ys = _solve(params, config, trajectory=False)
-    return (ys[-1, 0] - ys[0, 0]) / ts[-1]
+    ubar, drift = (ys[-1] - ys[0]) / ts[-1]
+    return ubar, drift if config.actuation == "force" else jnp.zeros_like(drift)
 
 
-@partial(jax.jit, static_argnames=("method", "config"))
-def _mean_velocity(params, method, config):
-    params = params.validate()
+def _rates(params, method, config):
+    """``(Ubar, d<L>/dt)``, every parameter check attached to both (none dropped as dead code)."""
+    checked = params.validate()
     if method != "ode":
-        params = SwimmerParams(params.eps, _check_stroke(params, config), params.forcing)
-    return {"closed": _closed, "quadrature": _quadrature, "stroke": partial(_quadrature, along_stroke=True),
-            "ode": _ode}[method](params, config)
+        checked = SwimmerParams(checked.eps, _check_stroke(checked, config), checked.forcing)
+    method_fn = {"closed": _closed, "quadrature": _quadrature, "stroke": partial(_quadrature, along_stroke=True),
+                 "ode": _ode}[method]
+    out = jnp.stack(method_fn(checked, config))
+    out = guard(params.guard(out), overflow_failure(out, "mean_velocity"))
+    return out[0], out[1]
+
+
+_rates_jit = eqx.filter_jit(_rates)
 
 
 def _check_inputs(params, method, config) -> None:
-    """Python-level checks (types, precision) and the eager expansion warning."""
+    """Python-level checks (types, precision)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if not isinstance(config, SwimmerConfig):
@@ -144,21 +226,52 @@ def _check_inputs(params, method, config) -> None:
     if not isinstance(params, SwimmerParams):
         raise TypeError("params must be a SwimmerParams")
     require_float64(params.eps, params.L, *jax.tree.leaves(params.forcing), where="mean_velocity")
-    leaves = [params.eps, *jax.tree.leaves(params.forcing)]
-    if not any(isinstance(x, jax.core.Tracer) for x in leaves):  # only eager calls can warn
-        warn_expansion(params.forcing.peak(), params.eps, config.order, "mean_velocity")
-    warn_first_reflection(params.L, "mean_velocity")  # eager calls only, like warn_expansion
 
 
-def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()):
+def _warn(where: str, params, config, ubar=None, drift=None) -> None:
+    """Eager calls only, after the result is computed (so an error is never preceded by a warning)."""
+    if not is_concrete(params, ubar, drift):
+        return
+    warn_expansion(params.forcing.peak(), params.eps, config.order, where)
+    warn_first_reflection(params.L, where)
+    if drift is None or config.actuation != "force":
+        return
+    ubar, drift = np.asarray(ubar), np.asarray(drift)
+    if np.any(np.abs(drift) > DRIFT_WARN * np.abs(ubar) + 1e-14 * params.forcing.peak()):
+        ratio = f"{float(drift / ubar):.3g} x Ubar" if ubar else "Ubar = 0"
+        warnings.warn(
+            f"{where}: under force actuation the separation drifts, d<L>/dt = {float(drift):.3e} ({ratio}): the "
+            "stroke does not repeat, and Ubar is the midpoint's mean velocity while the pair spreads or closes. "
+            "actuation='length' prescribes a periodic stroke; mean_rates returns both rates.", DriftWarning, stacklevel=4)
+
+
+@readable
+def mean_rates(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()) -> MeanRates:
+    """Cycle-mean midpoint velocity Ubar and separation rate d<L>/dt (units of U_ch) by ``method``."""
+    _check_inputs(params, method, config)
+    ubar, drift = _rates_jit(params, method, config)
+    _warn("mean_rates", params, config)
+    return MeanRates(ubar, drift)
+
+
+@readable
+def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()) -> jax.Array:
     """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``METHODS``.
 
     jit-compiled once per (method, config, shapes); new parameter values reuse the compiled program.
     Works under ``jax.jit``, ``jax.vmap`` and ``jax.grad`` (reverse mode; for forward mode through the
-    ODE use ``config.adjoint = "forward"`` or ``mean_velocity_grad(..., mode="forward")``).
+    ODE use ``config.adjoint = "forward"`` or ``mean_velocity_grad(..., mode="forward")``). Eager calls
+    warn where the model is doubtful (``ExpansionWarning``, ``FirstReflectionWarning``) and, under force
+    actuation, when the separation drifts (``DriftWarning``; ``mean_rates`` returns the drift).
     """
     _check_inputs(params, method, config)
-    return _mean_velocity(params, method, config)
+    ubar, drift = _rates_jit(params, method, config)
+    _warn("mean_velocity", params, config, ubar, drift)
+    return ubar
+
+
+def _mean_velocity(params, method, config):
+    return _rates(params, method, config)[0]
 
 
 def _array_paths(params: SwimmerParams) -> tuple[str, ...]:
@@ -166,11 +279,12 @@ def _array_paths(params: SwimmerParams) -> tuple[str, ...]:
     return ("eps", "L", *(f"forcing.{name}" for name in vars(params.forcing) if isinstance(getattr(params.forcing, name), jax.Array)))
 
 
-@partial(jax.jit, static_argnames=("method", "config", "mode", "wrt"))
+@eqx.filter_jit
 def _value_and_gradient(params, method, config, mode, wrt):
     if mode == "forward" and method == "ode":  # one solve of the sensitivity equations
         paths = _array_paths(params) if wrt is None else wrt
         value, gradient = mean_velocity_sensitivities(params.validate(), config, paths)
+        value = params.guard(value)
         if wrt is None:
             gradient = eqx.tree_at(lambda p: [leaf_at(p, w) for w in paths], params, [gradient[w] for w in paths])
         return value, gradient
@@ -188,6 +302,7 @@ def _value_and_gradient(params, method, config, mode, wrt):
     return value, gradient if wrt is None else dict(zip(wrt, gradient))
 
 
+@readable
 def mean_velocity_grad(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig(),
                        *, mode: str = "forward", wrt: tuple[str, ...] | None = None):
     """``(Ubar, dUbar/dparams)``: the gradient a ``SwimmerParams`` of the same shape, or with ``wrt`` (leaf
@@ -205,4 +320,6 @@ def mean_velocity_grad(params: SwimmerParams, method: str = "ode", config: Swimm
         wrt = (wrt,) if isinstance(wrt, str) else tuple(wrt)
         for path in wrt:
             params_leaf(params, path)  # a clear error for a path that is not a leaf
-    return _value_and_gradient(params, method, config, mode, wrt)
+    out = _value_and_gradient(params, method, config, mode, wrt)
+    _warn("mean_velocity_grad", params, config)
+    return out

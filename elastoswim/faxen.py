@@ -3,8 +3,8 @@
 ``faxen(u, x0, c) = u(x0) + c Lap u(x0)``, the Laplacian taken by forward-over-forward autodiff of
 any velocity-field callable ``u: (3,) -> (3,)``. A rigid unit sphere has ``c = 1/6``
 (Faxen's first law). The paper's elastic sphere B uses ``c = 1/6 + (31/228) eps^2 f_B^2``
-(printed without f_B^2: the shape correction is O(eps^2 f_B^2), NOTES section 3), and the
-deformed-sphere law of NOTES section 3 is ``faxen_deformed``.
+(printed without f_B^2: the shape correction is O(eps^2 f_B^2)), and ``faxen_deformed`` is the law of
+a sphere deformed into ``r = 1 + delta P2`` (docs/physics.md section 2).
 """
 
 from __future__ import annotations
@@ -12,11 +12,8 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from ._validate import check_eps, check_finite, require_float64
+from ._validate import as_real, eps_failure, finite_failure, guard, overflow_failure
 from .constants import FAXEN_P2_AXIAL, FAXEN_P2_LAPLACIAN, FAXEN_SPHERE, PAPER
-
-_AXES = jnp.eye(3)
-
 
 def second_derivative(u, x0, direction):
     """``(direction . grad)^2 u`` at x0, by forward-over-forward autodiff."""
@@ -26,15 +23,22 @@ def second_derivative(u, x0, direction):
 
 def laplacian(u, x0):
     """Laplacian of a vector field ``u: (3,) -> (3,)`` at a point x0 of shape (3,)."""
-    axes = _AXES.astype(jnp.result_type(x0))
+    axes = jnp.eye(3, dtype=jnp.result_type(x0))
     return sum(second_derivative(u, x0, axes[i]) for i in range(3))
+
+
+def _point(x0, where):
+    x0 = as_real(x0, where)
+    if x0.shape != (3,):
+        raise ValueError(f"{where}: x0 must be one point of shape (3,), got {x0.shape}")
+    return x0
 
 
 def faxen(u, x0, coeff):
     """``u(x0) + coeff * Lap u(x0)`` for an ambient flow ``u`` at a sphere centre x0 (shape (3,))."""
-    require_float64(x0, coeff, where="faxen")
-    x0 = check_finite(x0, "x0")
-    return u(x0) + coeff * laplacian(u, x0)
+    x0, coeff = _point(x0, "faxen"), as_real(coeff, "faxen")
+    out = u(x0) + coeff * laplacian(u, x0)
+    return guard(out, finite_failure(x0, "x0"), finite_failure(coeff, "coeff"), overflow_failure(out, "faxen"))
 
 
 def faxen_rigid(u, x0):
@@ -45,24 +49,25 @@ def faxen_rigid(u, x0):
 def faxen_paper_elastic(u, x0, f_b, eps):
     """The paper's Faxen operator of the elastic sphere B, ``c = 1/6 + (31/228) eps^2 f_B^2``.
 
-    Variant "paper" (section 3), with the f_B^2 that the O(eps^2) shape carries (NOTES section 3).
+    Variant "paper" (section 3), with the f_B^2 that the O(eps^2) shape carries (docs/physics.md section 2).
     """
-    eps = check_eps(eps)
-    return faxen(u, x0, float(FAXEN_SPHERE) + float(PAPER.faxen_b2) * eps**2 * f_b**2)
+    f_b, eps = as_real(f_b, "faxen_paper_elastic"), as_real(eps, "faxen_paper_elastic")
+    out = faxen(u, x0, float(FAXEN_SPHERE) + float(PAPER.faxen_b2) * (eps * f_b) ** 2)
+    return guard(out, finite_failure(f_b, "f_b"), eps_failure(eps))
 
 
 def faxen_deformed(u, x0, delta):
     """Axial velocity of a force-free sphere ``r = 1 + delta P2`` at x0 in an axisymmetric flow u.
 
-    ``U_z = v_z + (1/6)(1 - delta) Lap v_z + (delta/2) d_zz v_z`` to O(delta) (NOTES section 3); the
-    symmetry axis of the flow and of the body is e_z through x0. Returns a scalar.
+    ``U_z = v_z + (1/6)(1 - delta) Lap v_z + (delta/2) d_zz v_z`` to O(delta) (docs/physics.md section 2);
+    the symmetry axis of the flow and of the body is e_z through x0. Returns a scalar.
     """
-    require_float64(x0, delta, where="faxen_deformed")
-    x0 = check_finite(x0, "x0")
-    axial = jnp.array([0.0, 0.0, 1.0], dtype=jnp.result_type(x0))
+    x0, delta = _point(x0, "faxen_deformed"), as_real(delta, "faxen_deformed")
+    axial = jnp.array([0.0, 0.0, 1.0])
     uz = lambda x: u(x)[2]  # noqa: E731
     lap = laplacian(lambda x: u(x)[2:], x0)[0]
     dzz = second_derivative(uz, x0, axial)
-    return uz(x0) + float(FAXEN_SPHERE) * (1.0 + float(6 * FAXEN_P2_LAPLACIAN) * delta) * lap + float(
+    out = uz(x0) + float(FAXEN_SPHERE) * (1.0 + float(6 * FAXEN_P2_LAPLACIAN) * delta) * lap + float(
         FAXEN_P2_AXIAL
     ) * delta * dzz
+    return guard(out, finite_failure(x0, "x0"), finite_failure(delta, "delta"), overflow_failure(out, "faxen_deformed"))

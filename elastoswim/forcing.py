@@ -15,7 +15,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import as_float64, check_finite, require_float64
+from ._validate import ModelError, as_real, finite_failure, guard, is_concrete, require_float64
 
 # A callable's periodicity and zero mean are checked at this many points of one period; both must
 # hold to this fraction of max|f| (round-off in a user's formula, not a modelling tolerance).
@@ -26,8 +26,21 @@ PERIODIC_TOLERANCE = 1e-9
 MEAN_TOLERANCE = 1e-6
 
 
-def _check_frequency(nu):
-    return eqx.error_if(nu, ~(nu > 0) | ~jnp.isfinite(nu), "forcing frequency nu must be finite and > 0")
+def frequency_failures(nu):
+    """nu must be finite and > 0, with a finite period (nu = 1e-308 would give 2 pi / nu = inf)."""
+    return [(~jnp.all((nu > 0) & jnp.isfinite(nu) & jnp.isfinite(2 * jnp.pi / nu)),
+             "forcing frequency nu must be finite and > 0 (with a finite period 2 pi / nu)")]
+
+
+def _eager_frequency(nu, where: str):
+    """``nu``, checked on the host when concrete: a clear error at construction, not a NaN later."""
+    if is_concrete(nu):
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            ok = np.all((np.asarray(nu) > 0) & np.isfinite(2 * np.pi / np.asarray(nu)))
+        if not ok:
+            raise ModelError(f"{where}: forcing frequency nu must be finite and > 0 (with a finite period 2 pi / nu), "
+                             f"got {np.asarray(nu)}")
+    return nu
 
 
 class Sinusoid(eqx.Module):
@@ -37,8 +50,11 @@ class Sinusoid(eqx.Module):
     amplitude: jax.Array
 
     def __init__(self, nu=1.0, amplitude=1.0):
-        self.nu = as_float64(nu, "Sinusoid.nu")
-        self.amplitude = as_float64(amplitude, "Sinusoid.amplitude")
+        self.nu = _eager_frequency(as_real(nu, "Sinusoid.nu"), "Sinusoid")
+        self.amplitude = as_real(amplitude, "Sinusoid.amplitude")
+
+    # The velocity is a polynomial of degree <= 4 in f: harmonics <= 4, exact with 5 trapezoidal points.
+    quadrature_minimum = 5
 
     @property
     def period(self):
@@ -59,8 +75,8 @@ class Sinusoid(eqx.Module):
         """``max |f|`` (host value, for warnings)."""
         return float(np.abs(self.amplitude))
 
-    def validate(self) -> "Sinusoid":
-        return Sinusoid(_check_frequency(self.nu), check_finite(self.amplitude, "Sinusoid.amplitude"))
+    def failures(self):
+        return [*frequency_failures(self.nu), finite_failure(self.amplitude, "Sinusoid.amplitude")]
 
 
 class Fourier(eqx.Module):
@@ -74,11 +90,15 @@ class Fourier(eqx.Module):
     sin: jax.Array
 
     def __init__(self, nu, cos, sin):
-        self.nu = as_float64(nu, "Fourier.nu")
-        self.cos = as_float64(cos, "Fourier.cos")
-        self.sin = as_float64(sin, "Fourier.sin")
-        if self.cos.ndim < 1 or self.cos.shape != self.sin.shape:
-            raise ValueError(f"Fourier.cos and Fourier.sin must have the same shape (K,), got {self.cos.shape}, {self.sin.shape}")
+        self.nu = _eager_frequency(as_real(nu, "Fourier.nu"), "Fourier")
+        self.cos = as_real(cos, "Fourier.cos")
+        self.sin = as_real(sin, "Fourier.sin")
+        # (K,) for one forcing; (batch..., K) with nu of shape (batch...) for a pre-batched sweep.
+        if self.cos.ndim < 1 or self.cos.shape != self.sin.shape or self.cos.shape[:-1] != self.nu.shape:
+            raise ValueError("Fourier.cos and Fourier.sin must both have shape (K,) (or (batch..., K) with nu of shape "
+                             f"(batch...)), got {self.cos.shape} and {self.sin.shape} with nu {self.nu.shape}")
+        if self.cos.shape[-1] < 1:
+            raise ValueError("Fourier needs at least one harmonic (K >= 1)")
 
     @staticmethod
     def from_sinusoid(nu, harmonics: int, amplitude=1.0) -> "Fourier":
@@ -88,6 +108,11 @@ class Fourier(eqx.Module):
     @property
     def harmonics(self) -> int:
         return self.cos.shape[-1]
+
+    @property
+    def quadrature_minimum(self) -> int:
+        """Trapezoidal points that integrate a degree-4 polynomial of f (harmonics <= 4K) exactly."""
+        return 4 * self.harmonics + 1
 
     @property
     def period(self):
@@ -118,8 +143,8 @@ class Fourier(eqx.Module):
         phase = np.linspace(0.0, 2 * np.pi, 8 * self.harmonics + 65)[:, None] * np.arange(1, self.harmonics + 1)
         return float(np.max(np.abs(np.cos(phase) @ np.asarray(self.cos) + np.sin(phase) @ np.asarray(self.sin))))
 
-    def validate(self) -> "Fourier":
-        return Fourier(_check_frequency(self.nu), check_finite(self.cos, "Fourier.cos"), check_finite(self.sin, "Fourier.sin"))
+    def failures(self):
+        return [*frequency_failures(self.nu), finite_failure(self.cos, "Fourier.cos"), finite_failure(self.sin, "Fourier.sin")]
 
 
 class Periodic(eqx.Module):
@@ -136,7 +161,10 @@ class Periodic(eqx.Module):
         if not callable(fn):
             raise TypeError("Periodic needs a callable fn(t)")
         self.fn = fn
-        self.nu = as_float64(nu, "Periodic.nu")
+        self.nu = _eager_frequency(as_real(nu, "Periodic.nu"), "Periodic")
+
+    # Unknown bandwidth: the configuration's quadrature_points decide (spectral for smooth fn).
+    quadrature_minimum = 1
 
     @property
     def period(self):
@@ -163,23 +191,21 @@ class Periodic(eqx.Module):
         t = np.arange(PERIODIC_CHECK_POINTS) * (2 * np.pi / float(self.nu)) / PERIODIC_CHECK_POINTS
         return float(np.max(np.abs(np.asarray(jax.vmap(self.fn)(jnp.asarray(t))))))
 
-    def validate(self) -> "Periodic":
-        nu = _check_frequency(self.nu)
+    def failures(self):
+        nu = self.nu
         t = jnp.arange(PERIODIC_CHECK_POINTS) * (2 * jnp.pi / nu) / PERIODIC_CHECK_POINTS
         values = jax.vmap(self.fn)(t)
         shifted = jax.vmap(self.fn)(t + 2 * jnp.pi / nu)
         require_float64(values, where="Periodic forcing")
         scale = jnp.max(jnp.abs(values)) + jnp.finfo(values.dtype).tiny
-        nu = eqx.error_if(nu, ~jnp.all(jnp.isfinite(values) & jnp.isfinite(shifted)), "forcing f(t) must be finite")
-        nu = eqx.error_if(
-            nu, jnp.max(jnp.abs(shifted - values)) > PERIODIC_TOLERANCE * scale,
-            "forcing f(t) is not periodic with period 2 pi / nu",
-        )
-        nu = eqx.error_if(
-            nu, jnp.abs(jnp.mean(values)) > MEAN_TOLERANCE * scale,
-            "forcing f(t) must have zero mean over a period (a mean force drives the spheres apart or together)",
-        )
-        return Periodic(self.fn, nu)
+        return [
+            *frequency_failures(nu),
+            (~jnp.all(jnp.isfinite(values) & jnp.isfinite(shifted)), "forcing f(t) must be finite"),
+            (jnp.max(jnp.abs(shifted - values)) > PERIODIC_TOLERANCE * scale,
+             "forcing f(t) is not periodic with period 2 pi / nu"),
+            (jnp.abs(jnp.mean(values)) > MEAN_TOLERANCE * scale,
+             "forcing f(t) must have zero mean over a period (a mean force drives the spheres apart or together)"),
+        ]
 
 
 def cycle_mean(fn, period, points: int):

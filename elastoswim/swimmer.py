@@ -33,7 +33,7 @@ import jax
 import jax.flatten_util
 import jax.numpy as jnp
 
-from ._validate import as_float64, check_eps, require_float64, variant_coefficients
+from ._validate import as_real, eps_failure, guard, readable, require_float64, variant_coefficients
 from .axial import axial_field, axial_of
 from .constants import (
     AMBIENT_SHAPE2,
@@ -64,6 +64,10 @@ ADJOINTS = {
 }
 # The swimmer's two spheres of radius 1 touch at L = 2.
 CONTACT = 2.0
+# Implicit solvers: their root finder needs tolerances when the step size is constant.
+IMPLICIT = ("kvaerno5",)
+# The velocities are polynomials of degree <= 4 in f: a sinusoid's cycle mean is exact with 5 points.
+MIN_QUADRATURE_POINTS = 5
 
 
 class SwimmerParams(eqx.Module):
@@ -75,17 +79,29 @@ class SwimmerParams(eqx.Module):
     forcing: Sinusoid | Fourier | Periodic
 
     def __init__(self, eps=0.1, L=10.0, forcing=None):
-        self.eps = as_float64(eps, "SwimmerParams.eps")
-        self.L = as_float64(L, "SwimmerParams.L")
+        self.eps = as_real(eps, "SwimmerParams.eps")
+        self.L = as_real(L, "SwimmerParams.L")
         self.forcing = Sinusoid() if forcing is None else forcing
         if not isinstance(self.forcing, (Sinusoid, Fourier, Periodic)):
             raise TypeError("forcing must be a Sinusoid, Fourier or Periodic profile")
 
+    def failures(self):
+        """``(predicate, message)`` pairs, true where a parameter is outside the model's domain."""
+        return [
+            eps_failure(self.eps),
+            (~jnp.all((self.L > CONTACT) & jnp.isfinite(self.L)), "L must be finite and > 2: spheres of radius 1 overlap at L <= 2"),
+            *self.forcing.failures(),
+        ]
+
     def validate(self) -> "SwimmerParams":
-        """The same parameters, with errors (raised under jit too) for eps < 0, L <= 2, bad forcing."""
-        L = eqx.error_if(self.L, ~(self.L > CONTACT) | ~jnp.isfinite(self.L),
-                         "L must be finite and > 2: spheres of radius 1 overlap at L <= 2")
-        return SwimmerParams(check_eps(self.eps), L, self.forcing.validate())
+        """The same parameters with every check on ``L`` (used by every method): at the start of a
+        computation, so a bad input stops it early; ``guard`` the result as well."""
+        return eqx.tree_at(lambda p: p.L, self, guard(self.L, *self.failures()))
+
+    def guard(self, value):
+        """``value`` carrying every check: attach to a result, so no check is dropped as dead code when a
+        parameter does not reach the result (eps at order 0)."""
+        return guard(value, *self.failures())
 
 
 def leaf_at(params, path: str):
@@ -147,17 +163,30 @@ class SwimmerConfig:
 
     def __post_init__(self):
         variant_coefficients(self.variant)
+
+        def integer(value, lowest):
+            return isinstance(value, int) and not isinstance(value, bool) and value >= lowest
+
+        def flag(value):
+            return isinstance(value, bool)
+
+        def positive(value):
+            return isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < float("inf")
+
         checks = {
-            "order must be an integer in 0..3": isinstance(self.order, int) and 0 <= self.order <= 3,
-            "orientation must be +1 or -1": self.orientation in (1, -1),
+            "order must be an integer in 0..3": integer(self.order, 0) and self.order <= 3,
+            "faxen, far_field, deformation, strain and sliding must be True or False": all(
+                flag(v) for v in (self.faxen, self.far_field, self.deformation, self.strain, self.sliding)),
+            "orientation must be +1 or -1": self.orientation in (1, -1) and not isinstance(self.orientation, bool),
             f"solver must be one of {sorted(SOLVERS)}": self.solver in SOLVERS,
             f"adjoint must be one of {sorted(ADJOINTS)}": self.adjoint in ADJOINTS,
             "step must be 'adaptive' or 'constant'": self.step in ("adaptive", "constant"),
             "actuation must be 'force' or 'length'": self.actuation in ("force", "length"),
-            "rtol and atol must be > 0": self.rtol > 0 and self.atol > 0,
-            "cycles, steps_per_cycle, saves_per_cycle, quadrature_points and max_steps must be >= 1": min(
-                self.cycles, self.steps_per_cycle, self.saves_per_cycle, self.quadrature_points, self.max_steps
-            ) >= 1,
+            "rtol and atol must be finite and > 0": positive(self.rtol) and positive(self.atol),
+            "cycles, steps_per_cycle, saves_per_cycle and max_steps must be integers >= 1": all(
+                integer(v, 1) for v in (self.cycles, self.steps_per_cycle, self.saves_per_cycle, self.max_steps)),
+            f"quadrature_points must be an integer >= {MIN_QUADRATURE_POINTS} (the fewest that integrate the "
+            "degree-4 velocity polynomial of a sinusoid exactly)": integer(self.quadrature_points, MIN_QUADRATURE_POINTS),
         }
         for message, ok in checks.items():
             if not ok:
@@ -253,7 +282,9 @@ def _consistent_couplings(config: "SwimmerConfig", faxen):
         delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2
         _add(on_b, 2, 3, shape_faxen, delta_self)  # f_A f_B^2 = f^3
     if config.order >= 1 and config.deformation:
-        delta = _laurent(AMBIENT_SHAPE2)  # per eps f_A
+        # B's P2 shape is driven by A's strain E_zz at B, which is odd in the direction from A to B:
+        # delta_2 = s eps f_A sum_m c_m L^m, so a mirror image (s, f) -> (-s, -f) keeps B's shape.
+        delta = _scale(_laurent(AMBIENT_SHAPE2), s)  # per eps f_A
         _add(on_b, 1, 2, delta, -SHAPE_MODES[2].translation)  # mobility f_B delta/5; f_A f_B = -f^2
         _add(on_b, 1, 2, _times(delta, shape_faxen), 1)  # f_A delta (...); f_A^2 = f^2
         mode = axial_of(SHAPE_MODES[2].velocity_r, SHAPE_MODES[2].velocity_theta, -s)
@@ -314,12 +345,24 @@ def rate_monomials(config: "SwimmerConfig") -> tuple[Monomials, Monomials]:
     return merge(on_a, {}), {(1, 1, 0): -b1 * SQUIRMER_TRANSLATION}
 
 
+def sliding_shift_monomials(config: "SwimmerConfig") -> Monomials:
+    """Force actuation: the separation's O(eps) displacement by the sliding surface,
+    ``s int (U_B - U_A)_sliding dt``, as monomials ``{(1, 1, m): c}`` in ``f(t) - f(0)`` at fixed L (the
+    sliding terms are linear in df/dt). It survives the small-stroke limit (O(eps), in phase with f),
+    and through the pair mobility's slope ``g'(L)`` it drifts L at O(eps/L^2)."""
+    rate_a, rate_b = rate_monomials(config)
+    return merge(rate_b, {key: -c for key, c in rate_a.items()}, config.orientation)
+
+
 def evaluate_monomials(table: Monomials, f, separation, eps):
-    """``sum c eps^n f^k L^m`` (arrays broadcast)."""
-    out = jnp.zeros(jnp.broadcast_shapes(jnp.shape(f), jnp.shape(separation), jnp.shape(eps)), dtype=jnp.result_type(f, separation, eps))
+    """``sum c eps^n f^k L^m`` (arrays broadcast), as ``f^(k - n) (eps f)^n L^m``: every velocity term has
+    ``k >= n`` (it is f times a function of eps f), so eps = 0 with a large f gives no 0 * inf."""
+    shape = jnp.broadcast_shapes(jnp.shape(f), jnp.shape(separation), jnp.shape(eps))
+    out = jnp.zeros(shape, dtype=jnp.result_type(f, separation, eps, float))
+    s = eps * f
     for (n, k, m), c in sorted(table.items()):
         if c:
-            out = out + float(c) * eps**n * f**k * separation**m
+            out = out + float(c) * f ** (k - n) * s**n * separation**m
     return out
 
 
@@ -423,8 +466,11 @@ def _integrate(rhs, state0, separation, config: SwimmerConfig, saveat, norm=None
         dt0 = 1 / 64
     else:
         controller, dt0 = diffrax.ConstantStepSize(), 1 / config.steps_per_cycle
+    solver = SOLVERS[config.solver]()
+    if config.solver in IMPLICIT and config.step == "constant":  # no controller tolerances to inherit
+        solver = SOLVERS[config.solver](root_finder=diffrax.VeryChord(rtol=config.rtol, atol=config.atol))
     solution = diffrax.diffeqsolve(
-        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)), SOLVERS[config.solver](), 0.0, float(config.cycles),
+        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)), solver, 0.0, float(config.cycles),
         dt0, state0, saveat=saveat, stepsize_controller=controller, max_steps=config.max_steps,
         adjoint=ADJOINTS[config.adjoint](), event=diffrax.Event(lambda tau, state, args, **kw: separation(state) - CONTACT),
         throw=False,
@@ -486,10 +532,17 @@ def mean_velocity_sensitivities(params: SwimmerParams, config: SwimmerConfig, pa
     return end[0, 0], dict(zip(paths, unravel(end[1:, 0])))
 
 
+@readable
 def simulate(params: SwimmerParams, config: SwimmerConfig = SwimmerConfig()) -> Trajectory:
     """Integrate the sphere positions over ``config.cycles`` forcing periods from rest separation L."""
-    require_float64(params.eps, params.L, where="simulate")
+    require_float64(params.eps, params.L, *jax.tree.leaves(params.forcing), where="simulate")
+    return _simulate(params, config)
+
+
+@eqx.filter_jit
+def _simulate(params: SwimmerParams, config: SwimmerConfig) -> Trajectory:
     ts, ys = _solve(params.validate(), config)
+    ys = params.guard(ys)
     midpoint, separation = ys[:, 0], params.L + ys[:, 1]
     s = config.orientation
     ends = slice(None, None, config.saves_per_cycle)

@@ -45,7 +45,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import ExpansionWarning, as_float64
+from ._validate import FirstReflectionWarning, as_real
 from .swimmer import CONTACT
 
 # Neglected tail < ~1e-16 relative down to L = 2.01 (module docstring); a few hundred terms are cheap.
@@ -129,14 +129,14 @@ def equal_velocity_drag(L, terms: int = DEFAULT_TERMS):
     ``F = 6 pi mu a U lambda`` on each (dimensionless, shape of ``L``; ``L`` centre to centre in radii).
     ``lambda < 1``: each sphere drags the other along; ``-> 0.645`` at contact, ``-> 1`` as ``L -> inf``."""
     where = "equal_velocity_drag"
-    return _drag_series(as_float64(L, where), _check_terms(terms), approach=False, where=where)
+    return _drag_series(as_real(L, where), _check_terms(terms), approach=False, where=where)
 
 
 def approach_drag(L, terms: int = DEFAULT_TERMS):
     """Maude/Brenner factor ``lambda(L)``: the spheres at ``+-U`` (approaching), ``F = 6 pi mu a U lambda``
     on each (dimensionless, shape of ``L``). Brenner's free-surface case; ``~ 1/(2 (L - 2))`` near contact."""
     where = "approach_drag"
-    return _drag_series(as_float64(L, where), _check_terms(terms), approach=True, where=where)
+    return _drag_series(as_real(L, where), _check_terms(terms), approach=True, where=where)
 
 
 def approach_mobility(L, terms: int = DEFAULT_TERMS):
@@ -161,13 +161,13 @@ def _rotne_prager_axial(L, where: str):
 def first_reflection_approach(L):
     """Rotne-Prager (first-reflection) counterpart of ``approach_mobility``: ``1 - (3/(2L) - 1/L^3)``."""
     where = "first_reflection_approach"
-    return 1.0 - _rotne_prager_axial(as_float64(L, where), where=where)
+    return 1.0 - _rotne_prager_axial(as_real(L, where), where=where)
 
 
 def first_reflection_equal_velocity(L):
     """Rotne-Prager counterpart of ``equal_velocity_mobility``: ``1 + 3/(2L) - 1/L^3``."""
     where = "first_reflection_equal_velocity"
-    return 1.0 + _rotne_prager_axial(as_float64(L, where), where=where)
+    return 1.0 + _rotne_prager_axial(as_real(L, where), where=where)
 
 
 def first_reflection_error(L, terms: int = DEFAULT_TERMS):
@@ -211,6 +211,6 @@ def warn_first_reflection(L, where: str) -> None:
         alpha = float(np.arccosh(L / 2))
         terms = max(DEFAULT_TERMS, 1 << int(np.ceil(np.log2(_TAIL_EXPONENT / (2 * alpha) + 1))))
         error = float(first_reflection_error(L, terms))
-        warnings.warn(f"{where}: L = {L:.3g} < {limit:.3g}: the first reflection's pair mobility is off the exact "
+        warnings.warn(f"{where}: L = {L:.6g} < {limit:.3g}: the first reflection's pair mobility is off the exact "
                       f"two-sphere value (Stimson-Jeffery/Brenner) by {100 * error:.1f} % here, and more at the "
-                      "stroke's closest approach; Ubar inherits an error of that order.", ExpansionWarning, stacklevel=4)
+                      "stroke's closest approach; Ubar inherits an error of that order.", FirstReflectionWarning, stacklevel=4)

@@ -66,8 +66,8 @@ def plan(variant: str, quick: bool) -> list[Job]:
     base = es.SwimmerConfig(variant=variant)
     jobs = [Job("reference", "dopri8 rtol 1e-13", "ode", base.replace(**REFERENCE)),
             Job("closed", "exact", "closed", base)]
-    points = {"quadrature": (4, 8) if quick else (3, 4, 5, 6, 8, 64),
-              "stroke": (8,) if quick else (4, 6, 8, 16, 64)}
+    points = {"quadrature": (5, 8) if quick else (5, 6, 8, 64),
+              "stroke": (8,) if quick else (5, 6, 8, 16, 64)}
     for method, ns in points.items():
         jobs.append(Job(f"{method} limit", f"N={QUADRATURE_LIMIT}", method, base.replace(quadrature_points=QUADRATURE_LIMIT)))
         jobs += [Job(method, f"N={n}", method, base.replace(quadrature_points=n)) for n in ns]

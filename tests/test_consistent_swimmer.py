@@ -42,8 +42,11 @@ def test_the_papers_mechanism_cancels_in_the_consistent_model():
     """The O(eps^3/L^2) terms (B's self-induced stresslet at A and B's shape in A's strain) cancel."""
     table_a, table_b = velocity_monomials(CONSISTENT)
     assert table_a[(3, 4, -2)] != 0 and table_a[(3, 4, -2)] + table_b[(3, 4, -2)] == 0
-    closed = closed_form_monomials(CONSISTENT)
-    assert closed == {(1, 2, -2): Fraction(3, 8), (2, 3, 0): Fraction(37, 760)}
+    velocity, drift = closed_form_monomials(CONSISTENT)
+    assert velocity == {(1, 2, -2): Fraction(3, 8), (2, 3, 0): Fraction(37, 760)}
+    # d<L>/dt: 3/4 from B's deformation by A, 1 from the sliding surface's shift of L (times <f^2>), and the
+    # O(eps^3) stresslet term, which cancels in U_A + U_B but doubles in U_B - U_A.
+    assert drift[(1, 2, -2)] == Fraction(7, 4) and drift[(3, 4, -2)] == 2 * table_b[(3, 4, -2)]
 
 
 def test_closed_form_is_three_sixteenths():
@@ -81,11 +84,18 @@ def test_force_actuation_drift_of_L_matches_notes():
     assert abs(drift(0.01, 80.0) / ratios[-1] - 1) < 0.01  # linear in eps
 
 
+@pytest.mark.filterwarnings("ignore::elastoswim.DriftWarning")
 def test_switches_remove_their_terms():
+    """Without B's deformation by A there is no O(eps/L^2) swimming; without sliding the fixed-L drift of L
+    loses the sliding shift's eps g'(L)/3 (for the sinusoid; (1/2) eps/L^2 far apart), g'(L) = 3/(2L^2) (1 - 2/L^2)
+    the slope of the pair mobility (the shift's own 1/L^3 part enters at relative O(1/L^3))."""
     p = params()
     assert abs(float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False)))) < 1e-20
-    no_slide = es.mean_velocity(p, "quadrature", CONSISTENT.replace(sliding=False))
-    np.testing.assert_allclose(no_slide, es.mean_velocity(p, "quadrature", CONSISTENT), rtol=1e-12)  # <df/dt> = 0
+    for L in (20.0, 80.0):
+        with_slide = es.mean_rates(params(L=L), "quadrature", CONSISTENT).separation
+        without = es.mean_rates(params(L=L), "quadrature", CONSISTENT.replace(sliding=False)).separation
+        relative = float(with_slide - without) / (0.05 / L**2) / 0.5 - 1
+        assert abs(relative + 2 / L**2) < 0.05 * 2 / L**2
 
 
 def test_length_actuation_stroke_is_periodic_and_rigid_spheres_do_not_swim():

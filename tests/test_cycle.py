@@ -194,13 +194,15 @@ def test_vmap_equals_loop(method):
 
 
 def test_new_values_do_not_recompile():
-    from elastoswim.cycle import _mean_velocity
+    from elastoswim.cycle import _rates_jit
 
     es.mean_velocity(params(0.1, 10.0), "ode")
-    before = _mean_velocity._cache_size()
+    before = _rates_jit._cached._cache_size()  # equinox's jit wraps one jax.jit: its cache counts compiles
     es.mean_velocity(params(0.12, 11.0, 12.0), "ode")
     es.mean_velocity(params(0.07, 9.0, 8.0), "ode")
-    assert _mean_velocity._cache_size() == before
+    assert _rates_jit._cached._cache_size() == before
+    es.mean_velocity(params(0.07, 9.0, 8.0), "quadrature", C(quadrature_points=37))  # a new program: the count moves
+    assert _rates_jit._cached._cache_size() == before + 1
 
 
 @pytest.mark.parametrize("variant", ["paper", "consistent"])

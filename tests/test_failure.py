@@ -61,5 +61,5 @@ def test_past_the_expansion_bs_mobility_changes_sign_with_a_warning(variant):
 
 
 def test_far_field_model_warns_where_the_first_reflection_is_off():
-    with pytest.warns(es.ExpansionWarning, match="exact two-sphere value"):
+    with pytest.warns(es.FirstReflectionWarning, match="exact two-sphere value"):
         es.mean_velocity(es.SwimmerParams(0.1, 3.5, es.Sinusoid(20.0)), "closed")

@@ -247,12 +247,12 @@ def test_stored_reflection_limit_and_the_swimmers_warning():
     limit = ts.reflection_limit(ts.REFLECTION_WARN)
     assert limit == pytest.approx(ts.REFLECTION_LIMIT, abs=1e-4)
     assert float(ts.first_reflection_error(limit)) == pytest.approx(ts.REFLECTION_WARN, rel=1e-4)
-    with pytest.warns(es.ExpansionWarning, match=r"first reflection's pair mobility is off .* by 2\.3 %"):
+    with pytest.warns(es.FirstReflectionWarning, match=r"first reflection's pair mobility is off .* by 2\.3 %"):
         es.mean_velocity(es.SwimmerParams(0.1, 4.0, es.Sinusoid(10.0)), "closed")
     import warnings
 
     with warnings.catch_warnings():
-        warnings.simplefilter("error")
+        warnings.simplefilter("error", es.FirstReflectionWarning)
         es.mean_velocity(es.SwimmerParams(0.1, 5.0, es.Sinusoid(10.0)), "closed")  # 0.84 %: no warning
 
 
@@ -261,5 +261,5 @@ def test_the_warning_works_next_to_contact():
     import elastoswim as es
     from elastoswim.two_sphere import warn_first_reflection
 
-    with pytest.warns(es.ExpansionWarning, match="off the exact two-sphere value"):
+    with pytest.warns(es.FirstReflectionWarning, match=r"L = 2\.0005 < 4\.8: .* off the exact two-sphere value"):
         warn_first_reflection(2.0005, "here")

@@ -14,7 +14,16 @@ from functools import lru_cache
 import jax.numpy as jnp
 
 from .. import _poly
-from .._validate import check_eps, check_finite, check_order, check_points, require_float64, variant_coefficients
+from .._validate import (
+    as_real,
+    check_order,
+    eps_failure,
+    finite_failure,
+    guard,
+    overflow_failure,
+    point_failures,
+    variant_coefficients,
+)
 from ..constants import RIGID_P, RIGID_VR, RIGID_VTH, SHAPE_MODES, Poly
 
 
@@ -47,9 +56,10 @@ def _pressure_terms(variant: str, n: int):
 
 
 def _prepare(x, f, where):
-    require_float64(x, f, where=where)
-    x = check_points(x, inside=False, what=where)
-    return x, check_finite(f, "f")
+    x, f = as_real(x, where), as_real(f, where)
+    if f.ndim:
+        raise ValueError(f"{where}: f must be a scalar (vmap over it for several), got shape {f.shape}")
+    return x, f, [*point_failures(x, inside=False, what=where), finite_failure(f, "f")]
 
 
 def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
@@ -60,29 +70,41 @@ def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
     """
     check_order(n)
     variant_coefficients(variant)
-    x, f = _prepare(x, f, "fluid_velocity_term")
-    return f ** (n + 1) * _poly.evaluate_vector(*_velocity_terms(variant, n), x)
+    x, f, failures = _prepare(x, f, "fluid_velocity_term")
+    out = f ** (n + 1) * _poly.evaluate_vector(*_velocity_terms(variant, n), x)
+    return guard(out, *failures, overflow_failure(out, "fluid_velocity_term"))
 
 
 def fluid_pressure_term(x, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``p_f^(n)`` of the fluid pressure (units of eta_f U_ch / R0); shape (...)."""
     check_order(n)
     variant_coefficients(variant)
-    x, f = _prepare(x, f, "fluid_pressure_term")
-    return f ** (n + 1) * _poly.evaluate(_pressure_terms(variant, n), x)
+    x, f, failures = _prepare(x, f, "fluid_pressure_term")
+    out = f ** (n + 1) * _poly.evaluate(_pressure_terms(variant, n), x)
+    return guard(out, *failures, overflow_failure(out, "fluid_pressure_term"))
+
+
+def _series(x, f, eps, order, variant, where, vector: bool):
+    """``f sum_{n <= order} (eps f)^n w_n(x)``, ``w_n`` the order-n field per ``f^(n + 1)``: written so
+    that eps = 0 with a large f gives the rigid field, not 0 * inf."""
+    check_order(order)
+    variant_coefficients(variant)
+    x, f, failures = _prepare(x, f, where)
+    eps = as_real(eps, where)
+    s = eps * f
+    if vector:
+        unit = [_poly.evaluate_vector(*_velocity_terms(variant, n), x) for n in range(order + 1)]
+    else:
+        unit = [_poly.evaluate(_pressure_terms(variant, n), x) for n in range(order + 1)]
+    out = f * sum(s**n * w for n, w in enumerate(unit))
+    return guard(out, *failures, eps_failure(eps), overflow_failure(out, where))
 
 
 def fluid_velocity(x, f, eps, *, variant: str = "paper", order: int = 3):
     """Fluid velocity ``sum_{n <= order} eps^n v^(n)(x)``; x shape (..., 3), returns (..., 3)."""
-    check_order(order)
-    require_float64(eps, where="fluid_velocity")
-    eps = check_eps(eps)
-    return sum(eps**n * fluid_velocity_term(x, f, n, variant=variant) for n in range(order + 1))
+    return _series(x, f, eps, order, variant, "fluid_velocity", vector=True)
 
 
 def fluid_pressure(x, f, eps, *, variant: str = "paper", order: int = 3):
     """Fluid pressure ``sum_{n <= order} eps^n p_f^(n)(x)``; x shape (..., 3), returns (...)."""
-    check_order(order)
-    require_float64(eps, where="fluid_pressure")
-    eps = check_eps(eps)
-    return sum(eps**n * fluid_pressure_term(x, f, n, variant=variant) for n in range(order + 1))
+    return _series(x, f, eps, order, variant, "fluid_pressure", vector=False)

@@ -8,25 +8,33 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from .. import _poly
-from .._validate import check_eps, check_finite, check_order, require_float64, variant_coefficients
+from .._validate import as_real, check_order, eps_failure, finite_failure, guard, overflow_failure, variant_coefficients
+
+
+def _prepare(theta, f, where):
+    theta, f = as_real(theta, where), as_real(f, where)
+    if f.ndim:
+        raise ValueError(f"{where}: f must be a scalar (vmap over it for several), got shape {f.shape}")
+    return theta, f, [finite_failure(theta, "theta"), finite_failure(f, "f")]
 
 
 def surface_shape_term(theta, f, n: int, *, variant: str = "paper"):
     """Order-n shape coefficient ``s^(n)(theta)`` (units of R0); theta any shape, returns that shape."""
     check_order(n)
     shape = variant_coefficients(variant).shape
-    require_float64(theta, f, where="surface_shape_term")
-    theta = check_finite(theta, "theta")
-    f = check_finite(f, "f")
-    return f**n * _poly.evaluate_in_c(shape.get(n, _poly.Poly()), jnp.cos(theta))
+    theta, f, failures = _prepare(theta, f, "surface_shape_term")
+    out = f**n * _poly.evaluate_in_c(shape.get(n, _poly.Poly()), jnp.cos(theta))
+    return guard(out, *failures, overflow_failure(out, "surface_shape_term"))
 
 
 def surface_radius(theta, f, eps, *, variant: str = "paper", order: int = 3):
     """Deformed surface ``r_s(theta) = 1 + sum_{n <= order} eps^n s^(n)(theta)`` (units of R0)."""
     check_order(order)
-    require_float64(eps, where="surface_radius")
-    eps = check_eps(eps)
-    out = 1.0 + 0.0 * jnp.asarray(theta)
-    for n in range(2, order + 1):
-        out = out + eps**n * surface_shape_term(theta, f, n, variant=variant)
-    return out
+    shape = variant_coefficients(variant).shape
+    theta, f, failures = _prepare(theta, f, "surface_radius")
+    eps = as_real(eps, "surface_radius")
+    s, c = eps * f, jnp.cos(theta)
+    out = jnp.ones_like(theta)
+    for n in range(2, order + 1):  # s^(n) scales as f^n: eps^n s^(n) = (eps f)^n shape_n
+        out = out + s**n * _poly.evaluate_in_c(shape.get(n, _poly.Poly()), c)
+    return guard(out, *failures, eps_failure(eps), overflow_failure(out, "surface_radius"))

@@ -12,7 +12,18 @@ from __future__ import annotations
 from functools import lru_cache
 
 from .. import _poly
-from .._validate import check_eps, check_finite, check_order, check_points, require_float64, variant_coefficients
+import jax.numpy as jnp
+
+from .._validate import (
+    as_real,
+    check_order,
+    eps_failure,
+    finite_failure,
+    guard,
+    overflow_failure,
+    point_failures,
+    variant_coefficients,
+)
 
 
 def _solid_polys(variant: str, n: int):
@@ -37,41 +48,48 @@ def _pressure_terms(variant: str, n: int):
 
 
 def _prepare(X, f, where):
-    require_float64(X, f, where=where)
-    return check_points(X, inside=True, what=where), check_finite(f, "f")
+    X, f = as_real(X, where), as_real(f, where)
+    if f.ndim:
+        raise ValueError(f"{where}: f must be a scalar (vmap over it for several), got shape {f.shape}")
+    return X, f, [*point_failures(X, inside=True, what=where), finite_failure(f, "f")]
 
 
 def solid_displacement_term(X, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``u^(n)`` of the displacement (units of R0) at material points X (..., 3)."""
     terms = _displacement_terms(variant, n)
-    X, f = _prepare(X, f, "solid_displacement_term")
-    return f**n * _poly.evaluate_vector(*terms, X)
+    X, f, failures = _prepare(X, f, "solid_displacement_term")
+    out = f**n * _poly.evaluate_vector(*terms, X)
+    return guard(out, *failures, overflow_failure(out, "solid_displacement_term"))
 
 
 def solid_pressure_term(X, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``p_s^(n)`` of the solid pressure (units of the shear modulus); shape (...)."""
     terms = _pressure_terms(variant, n)
-    X, f = _prepare(X, f, "solid_pressure_term")
-    return f**n * _poly.evaluate(terms, X)
+    X, f, failures = _prepare(X, f, "solid_pressure_term")
+    out = f**n * _poly.evaluate(terms, X)
+    return guard(out, *failures, overflow_failure(out, "solid_pressure_term"))
+
+
+def _series(X, f, eps, order, variant, where, vector: bool):
+    """``sum_{1 <= n <= order} (eps f)^n w_n(X)``, ``w_n`` the order-n field per ``f^n``."""
+    check_order(order)
+    variant_coefficients(variant)
+    X, f, failures = _prepare(X, f, where)
+    eps = as_real(eps, where)
+    s = eps * f
+    out = jnp.zeros_like(X if vector else X[..., 0])
+    for n in range(1, order + 1):
+        unit = (_poly.evaluate_vector(*_displacement_terms(variant, n), X) if vector
+                else _poly.evaluate(_pressure_terms(variant, n), X))
+        out = out + s**n * unit
+    return guard(out, *failures, eps_failure(eps), overflow_failure(out, where))
 
 
 def solid_displacement(X, f, eps, *, variant: str = "paper", order: int = 3):
     """Displacement ``sum_{1 <= n <= order} eps^n u^(n)(X)``; X shape (..., 3), returns (..., 3)."""
-    check_order(order)
-    require_float64(eps, where="solid_displacement")
-    eps = check_eps(eps)
-    out = 0.0 * X
-    for n in range(1, order + 1):
-        out = out + eps**n * solid_displacement_term(X, f, n, variant=variant)
-    return out
+    return _series(X, f, eps, order, variant, "solid_displacement", vector=True)
 
 
 def solid_pressure(X, f, eps, *, variant: str = "paper", order: int = 3):
     """Solid pressure ``sum_{1 <= n <= order} eps^n p_s^(n)(X)``; X shape (..., 3), returns (...)."""
-    check_order(order)
-    require_float64(eps, where="solid_pressure")
-    eps = check_eps(eps)
-    out = 0.0 * X[..., 0]
-    for n in range(1, order + 1):
-        out = out + eps**n * solid_pressure_term(X, f, n, variant=variant)
-    return out
+    return _series(X, f, eps, order, variant, "solid_pressure", vector=False)
