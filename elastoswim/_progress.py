@@ -13,6 +13,20 @@ class Progress:
         self.total, self.enabled, self.label, self.unit = max(int(total), 1), enabled, label, unit
         self.start = time.perf_counter()
         self.first = None  # (time, done) at the first update: the rate excludes compilation
+        self.open = False  # a line is drawn and not yet ended
+
+    def __enter__(self) -> "Progress":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """End the bar's line (so a following message, e.g. an error, starts on its own line)."""
+        if self.open:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.open = False
 
     def update(self, done: int) -> None:
         if not self.enabled:
@@ -29,3 +43,4 @@ class Progress:
         end = "\n" if done >= self.total else ""
         sys.stderr.write(f"\r{self.label} [{bar:<{width}}] {done}/{self.total} {self.unit}, {now - self.start:.1f} s{left}{end}")
         sys.stderr.flush()
+        self.open = not end

@@ -10,7 +10,9 @@ message is the reason itself.
 
 from __future__ import annotations
 
+import contextvars
 import functools
+import logging
 import math
 import re
 import warnings
@@ -158,16 +160,35 @@ def _runtime_message(error: Exception) -> str:
     return match.group(1).strip() if match else str(error).strip()
 
 
+_INSIDE = contextvars.ContextVar("elastoswim_entry_point", default=False)
+
+
+class _OwnChecks(logging.Filter):
+    """Drops JAX's log of a failed callback when it is one of our checks inside an entry point: the same
+    reason is raised as a ``ModelError``, and the log would print a second, longer traceback."""
+
+    def filter(self, record):
+        error = record.exc_info[1] if record.exc_info else None
+        return not (_INSIDE.get() and error is not None and "EquinoxRuntimeError" in type(error).__name__)
+
+
+_CALLBACK_LOG = logging.getLogger("jax._src.callback")
+_CALLBACK_LOG.addFilter(_OwnChecks())
+
+
 def readable(fn):
     """Public entry points: a check that fails inside compiled code raises ``ModelError(reason)``, not the
     runtime's multi-line report."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
+        token = _INSIDE.set(True)
         try:
             return fn(*args, **kwargs)
         except eqx.EquinoxRuntimeError as error:
             raise ModelError(_runtime_message(error)) from None
+        finally:
+            _INSIDE.reset(token)
 
     return wrapper
 

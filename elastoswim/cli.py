@@ -25,14 +25,10 @@ METHOD_CHOICES = ("closed", "quadrature", "stroke", "ode")
 def _start_in_float64(argv) -> None:
     """Re-start this command with ``JAX_ENABLE_X64=1`` if 64-bit JAX is off: the process then starts in
     float64, as JAX recommends, and jax.config is never changed at run time."""
-    import logging
-
     import jax
 
     if not jax.config.read("jax_enable_x64"):
         os.execve(sys.executable, [sys.executable, "-m", "elastoswim", *argv], {**os.environ, "JAX_ENABLE_X64": "1"})
-    # A failed check inside jit is reported once, as a one-line reason, not as JAX's callback traceback.
-    logging.getLogger("jax._src.callback").setLevel(logging.CRITICAL)
 
 
 def _model_arguments(parser, *, method=True) -> None:
@@ -86,7 +82,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _fail(command: str, error: Exception) -> int:
-    print(f"elastoswim {command}: error: {_reason(error)}", file=sys.stderr)
+    """Exit status 2 with the library's reason (its errors carry it as their message)."""
+    print(f"elastoswim {command}: error: {error}", file=sys.stderr)
     return 2
 
 
@@ -119,7 +116,7 @@ def _ubar(args) -> int:
             result = {"ubar": float(value), "dubar_deps": float(grad["eps"]), "dubar_dL": float(grad["L"])}
         else:
             result = {"ubar": float(es.mean_velocity(params, method, config))}
-    except Exception as error:  # a library check on the values: report it as a bad argument
+    except (ValueError, TypeError) as error:  # a library check on the values: report it as a bad argument
         return _fail("ubar", error)
     result.update(eps=args.eps, L=args.L, nu=args.nu, method=method, variant=args.variant)
     if estimate is not None:
@@ -145,7 +142,7 @@ def _sweep(args) -> int:
         chunk = args.chunk_size if args.chunk_size is not None else max(-(-size // 10), 1)
         ubar = es.sweep(lambda p: es.mean_velocity(p, method, config), params, axes,
                         chunk_size=chunk, progress=not args.json)
-    except Exception as error:
+    except (ValueError, TypeError) as error:
         return _fail("sweep", error)
     result = {"method": method, "variant": args.variant, "eps": axes["eps"], "L": axes["L"], "nu": axes["forcing.nu"],
               "ubar": np.asarray(ubar).tolist()}
@@ -176,13 +173,14 @@ def _optimise(args) -> int:
         config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
         result = es.optimise_forcing(params, args.objective, config=config, constraints=es.Constraints(f_max=args.f_max),
                                      steps=steps, odd_harmonics_only=args.odd_only, progress=not args.json)
-        best = float(es.mean_velocity(result.params, "closed", config))
+        best = float(es.mean_velocity(result.params, "closed", result.config))
         sinusoid = float(es.mean_velocity(es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu, args.f_max)),
-                                          "closed", config))
-    except Exception as error:
+                                          "closed", result.config))
+    except (ValueError, TypeError) as error:
         return _fail("optimise", error)
     output = {
-        "objective": args.objective, "variant": args.variant, "steps": steps, "converged": bool(result.converged),
+        "objective": args.objective, "variant": args.variant, "actuation": result.config.actuation, "steps": steps,
+        "converged": bool(result.converged),
         "ubar": best, "ubar_sinusoid": sinusoid, "ratio_to_sinusoid": best / sinusoid if sinusoid else None,
         "final_objective": float(result.history["objective"][-1]),
         "cos": np.asarray(result.params.forcing.cos).tolist(), "sin": np.asarray(result.params.forcing.sin).tolist(),
@@ -192,20 +190,10 @@ def _optimise(args) -> int:
     else:
         ratio = output["ratio_to_sinusoid"]
         versus = f" ({ratio:.4g} x the sinusoid)" if ratio is not None else " (the sinusoid does not swim here)"
-        print(f"Ubar = {best:.6e}{versus}, converged: {output['converged']}")
+        print(f"Ubar = {best:.6e}{versus} under {output['actuation']} actuation, converged: {output['converged']}")
         print("cos:", " ".join(f"{c:+.4f}" for c in output["cos"]))
         print("sin:", " ".join(f"{c:+.4f}" for c in output["sin"]))
     return 0
-
-
-def _reason(error: Exception) -> str:
-    """The one-line reason of a library error (checks inside jit arrive wrapped by the runtime)."""
-    text = str(error)
-    marker = "EquinoxRuntimeError: "
-    if marker in text:
-        return text.split(marker, 1)[1].strip().splitlines()[0]
-    lines = text.strip().splitlines()
-    return lines[0] if lines else type(error).__name__
 
 
 def report_table():

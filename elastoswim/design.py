@@ -14,11 +14,19 @@ satisfies the constraints by construction:
 
 Objectives: ``"velocity"`` maximises Ubar; ``"efficiency"`` maximises the Lighthill efficiency
 ``eta = 2 Ubar^2 / P``, the power to tow the two spheres at Ubar over the power spent.
+
+Drift is not swimming. Under force actuation a forcing with even harmonics (``<f^3> != 0``) moves B on its
+own, its mobility falling as ``U_2 (eps f_B)^2``: L drifts and A stays put on average, so an optimiser of
+the midpoint velocity would reward B running away. Such designs are therefore optimised under length
+actuation (the stroke prescribed, so periodic: the same ``<f^3>`` effect is then genuine swimming, a
+closed loop in separation and shape), with a ``DriftWarning``; the result records the configuration used.
+Half-wave antisymmetric designs (``odd_harmonics_only``) keep the actuation asked for.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache, partial
+import warnings
+from functools import lru_cache
 
 import equinox as eqx
 import jax
@@ -26,7 +34,8 @@ import jax.numpy as jnp
 import optax
 
 from ._progress import Progress
-from .cycle import mean_velocity
+from ._validate import DriftWarning, is_concrete, readable
+from .cycle import METHODS, _rates_jit
 from .forcing import Fourier
 from .swimmer import CONTACT, SwimmerConfig, SwimmerParams
 from .two_sphere import first_reflection_approach
@@ -58,11 +67,13 @@ class Constraints(eqx.Module):
 
 
 class DesignResult(eqx.Module):
-    """``params``: the optimised (feasible) parameters; ``history``: objective, peak |f|, power and
-    minimum separation per step (arrays of shape (steps,)); ``converged``: the objective's relative
-    change over the last tenth of the steps is below ``tol``."""
+    """``params``: the optimised (feasible) parameters; ``config``: the configuration they were optimised
+    under (length actuation where force actuation would have rewarded drift: module docstring);
+    ``history``: objective, peak |f|, power and minimum separation per step (arrays of shape (steps,));
+    ``converged``: the objective's relative change over the last tenth of the steps is below ``tol``."""
 
     params: SwimmerParams
+    config: SwimmerConfig = eqx.field(static=True)
     history: dict
     converged: jax.Array
 
@@ -84,10 +95,13 @@ def _peak_bound(forcing: Fourier, sharpness=None):
     return top / jnp.cos(jnp.pi * K / N)
 
 
-def leading_power(forcing: Fourier, separation):
-    """``2 g(L) <f^2>`` with ``g`` the first-reflection pair mobility: the pair's dissipated power at leading
-    order (Parseval for <f^2>)."""
-    return first_reflection_approach(separation) * jnp.sum(forcing.cos**2 + forcing.sin**2)
+def leading_power(forcing: Fourier, separation, actuation: str = "force"):
+    """The pair's dissipated power at leading order, ``2 g(L) <f^2>`` with ``g`` the first-reflection pair
+    mobility (Parseval for <f^2>); under length actuation the profile is the stroke rate and the force
+    ``f/g``, so ``2 <f^2>/g``."""
+    g = first_reflection_approach(separation)
+    mean_square = jnp.sum(forcing.cos**2 + forcing.sin**2) / 2
+    return 2 * mean_square * (g if actuation == "force" else 1 / g)
 
 
 def _max_stroke(forcing: Fourier, orientation: int):
@@ -100,11 +114,13 @@ def _max_stroke(forcing: Fourier, orientation: int):
     return offset + jnp.max(jnp.abs(stroke - offset)) / jnp.cos(jnp.pi * forcing.harmonics / N)
 
 
-def feasible(forcing: Fourier, separation, constraints: Constraints, orientation: int = 1, sharpness=None) -> Fourier:
+def feasible(forcing: Fourier, separation, constraints: Constraints, orientation: int = 1, sharpness=None,
+             actuation: str = "force") -> Fourier:
     """Scale the forcing onto the constraint set (unchanged if it already satisfies every bound)."""
     scale = jnp.minimum(1.0, constraints.f_max / _peak_bound(forcing, sharpness))
     if constraints.max_power is not None:
-        scale = jnp.minimum(scale, jnp.sqrt(constraints.max_power / leading_power(forcing, separation)))
+        power = leading_power(forcing, separation, actuation)
+        scale = jnp.minimum(scale, jnp.sqrt(constraints.max_power / power))
     if constraints.min_separation is not None:
         room = (separation - constraints.min_separation) / 2
         scale = jnp.minimum(scale, room / jnp.maximum(_max_stroke(forcing, orientation), 1e-300))
@@ -121,12 +137,13 @@ def default_optimizer(steps: int) -> optax.GradientTransformation:
 
 
 def _objective(params: SwimmerParams, objective: str, method: str, config: SwimmerConfig):
-    ubar = mean_velocity(params, method, config)
+    ubar = _rates_jit(params, method, config)[0]
     if objective == "velocity":
         return ubar
-    return 2 * ubar**2 / leading_power(params.forcing, params.L)
+    return 2 * ubar**2 / leading_power(params.forcing, params.L, config.actuation)
 
 
+@readable
 def optimise_forcing(
     params: SwimmerParams,
     objective: str = "velocity",
@@ -142,75 +159,80 @@ def optimise_forcing(
 ) -> DesignResult:
     """Maximise ``objective`` over the Fourier coefficients of ``params.forcing`` (a ``Fourier``).
 
-    ``odd_harmonics_only`` keeps ``f(t + tau/2) = -f(t)`` (then ``<f^3> = 0``: no O(eps^2) self-drift).
-    The optimisation runs as one jit-compiled ``lax.scan`` of optax steps; ``optimizer`` is static (pass
-    the same object again to reuse the compiled program; the default is cached per ``steps``).
-    ``progress`` draws a bar on stderr (a host callback every ``steps / PROGRESS_UPDATES`` steps).
+    ``odd_harmonics_only`` keeps ``f(t + tau/2) = -f(t)`` (then ``<f^3> = 0``: no O(eps^2) self-drift);
+    without it, force actuation is replaced by length actuation (module docstring). The optimisation runs
+    as jit-compiled ``lax.scan``s of optax steps; ``optimizer`` is static (pass the same object again to
+    reuse the compiled program; the default is cached per ``steps``). ``progress`` draws a bar on stderr
+    (the scan then runs in ``PROGRESS_UPDATES`` pieces, drawn between them).
     """
-    if not isinstance(params.forcing, Fourier):
-        raise TypeError("optimise_forcing needs a Fourier forcing; use Fourier.from_sinusoid(nu, K)")
+    if not isinstance(params, SwimmerParams) or not isinstance(params.forcing, Fourier):
+        raise TypeError("optimise_forcing needs SwimmerParams with a Fourier forcing; use Fourier.from_sinusoid(nu, K)")
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
-    if steps < 1:
-        raise ValueError("steps must be >= 1")
-    if (constraints.min_separation is not None and not isinstance(params.L, jax.core.Tracer)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
+        raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
+    if not tol > 0:
+        raise ValueError(f"tol must be > 0, got {tol!r}")
+    if (constraints.min_separation is not None and is_concrete(params.L)
             and not float(params.L) > constraints.min_separation):
         raise ValueError(f"L = {float(params.L):g} leaves no stroke above min_separation = {constraints.min_separation:g}")
+    if config.actuation == "force" and not odd_harmonics_only:
+        warnings.warn("optimise_forcing: under force actuation a forcing with even harmonics drifts (<f^3> != 0 "
+                      "moves B on its own); optimising under actuation='length' instead, where the stroke is "
+                      "periodic (result.config)", DriftWarning, stacklevel=3)
+        config = config.replace(actuation="length")
     optimizer = default_optimizer(steps) if optimizer is None else optimizer
     K = params.forcing.harmonics
     mask = (jnp.arange(1, K + 1) % 2 == 1).astype(params.L.dtype) if odd_harmonics_only else jnp.ones(K)
-    _BAR[0] = Progress(steps, progress, label="optimise", unit="steps")
-    return _run(params, objective, method, config, constraints, optimizer, steps, mask, tol, bool(progress))
-
-
-# The bar of the run in progress: the host callback is one fixed function, so drawing a bar does not
-# make the compiled program depend on the bar object (no recompilation per call).
-_BAR = [Progress(1, False)]
-
-
-def _draw(done):
-    _BAR[0].update(done)
-
-
-@partial(jax.jit, static_argnames=("objective", "method", "config", "constraints", "optimizer", "steps", "progress"))
-def _run(params, objective, method, config, constraints, optimizer, steps, mask, tol, progress):
+    # Anneal the smooth peak bound from p = 8 to p = 4096 (within 0.2 % of the maximum on the grid).
+    sharpness = 8.0 * 512.0 ** (jnp.arange(steps) / max(steps - 1, 1))
     forcing = params.forcing
+    raw = jnp.stack([forcing.cos, forcing.sin])
+    state = optimizer.init(raw)
+    reference = jax.lax.stop_gradient(jnp.abs(_objective(_design(raw, params, mask, constraints, config),
+                                                         objective, method, config))) + 1e-300
+    piece = -(-steps // PROGRESS_UPDATES) if progress else steps
+    histories = []
+    with Progress(steps, progress, label="optimise", unit="steps") as bar:
+        for start in range(0, steps, piece):
+            (raw, state), history = _run(raw, state, sharpness[start:start + piece], reference, params, mask,
+                                         objective, method, config, constraints, optimizer)
+            histories.append(history)
+            bar.update(min(start + piece, steps))
+    history = jax.tree.map(lambda *h: jnp.concatenate(h), *histories)
+    tail = history["objective"][-max(steps // 10, 1):]
+    converged = jnp.abs(tail[-1] - tail[0]) <= tol * jnp.abs(tail[-1])
+    return DesignResult(_design(raw, params, mask, constraints, config), config, history, converged)
 
-    def design(raw, sharpness=None):
-        shaped = Fourier(forcing.nu, raw[0] * mask, raw[1] * mask)
-        return SwimmerParams(params.eps, params.L, feasible(shaped, params.L, constraints, config.orientation, sharpness))
 
-    initial = jnp.stack([forcing.cos, forcing.sin])
-    reference = jax.lax.stop_gradient(jnp.abs(_objective(design(initial), objective, method, config))) + 1e-300
+def _design(raw, params, mask, constraints, config, sharpness=None):
+    """The feasible parameters of the raw coefficients ``raw`` (shape (2, K): cos, sin)."""
+    shaped = Fourier(params.forcing.nu, raw[0] * mask, raw[1] * mask)
+    return SwimmerParams(params.eps, params.L,
+                         feasible(shaped, params.L, constraints, config.orientation, sharpness, config.actuation))
+
+
+@eqx.filter_jit
+def _run(raw, state, sharpness, reference, params, mask, objective, method, config, constraints, optimizer):
+    """``len(sharpness)`` optax steps in one ``lax.scan``; the history of each step."""
 
     def loss(raw, sharpness):  # normalised, so a default learning rate suits every eps and L
-        return -_objective(design(raw, sharpness), objective, method, config) / reference
+        return -_objective(_design(raw, params, mask, constraints, config, sharpness), objective, method, config) / reference
 
-    every = max(steps // PROGRESS_UPDATES, 1)
-
-    def step(carry, inputs):
+    def step(carry, sharpness):
         raw, state = carry
-        index, sharpness = inputs
-        if progress:
-            done = index + 1
-            jax.lax.cond((done % every == 0) | (done == steps),
-                         lambda: jax.debug.callback(_draw, done, ordered=True), lambda: None)
         grad = jax.grad(loss)(raw, sharpness)
         updates, state = optimizer.update(grad, state, raw)
         raw = optax.apply_updates(raw, updates)
-        p = design(raw)
+        p = _design(raw, params, mask, constraints, config)
         record = {
             "objective": _objective(p, objective, method, config),
             "peak": _peak_bound(p.forcing),
-            "power": leading_power(p.forcing, p.L),
+            "power": leading_power(p.forcing, p.L, config.actuation),
             "min_separation": p.L - 2 * _max_stroke(p.forcing, config.orientation),
         }
         return (raw, state), record
 
-    # Anneal the smooth peak bound from p = 8 to p = 4096 (within 0.2 % of the maximum on the grid).
-    sharpness = 8.0 * 512.0 ** (jnp.arange(steps) / max(steps - 1, 1))
-    (raw, _), history = jax.lax.scan(step, (initial, optimizer.init(initial)), (jnp.arange(steps), sharpness))
-    final = design(raw)
-    tail = history["objective"][-max(steps // 10, 1):]
-    converged = jnp.abs(tail[-1] - tail[0]) <= tol * jnp.abs(tail[-1])
-    return DesignResult(final, history, converged)
+    return jax.lax.scan(step, (raw, state), sharpness)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from ._validate import as_real, eps_failure, finite_failure, guard, overflow_failure
+from ._validate import readable, as_real, eps_failure, finite_failure, guard, overflow_failure
 from .constants import FAXEN_P2_AXIAL, FAXEN_P2_LAPLACIAN, FAXEN_SPHERE, PAPER
 
 def second_derivative(u, x0, direction):
@@ -34,6 +34,7 @@ def _point(x0, where):
     return x0
 
 
+@readable
 def faxen(u, x0, coeff):
     """``u(x0) + coeff * Lap u(x0)`` for an ambient flow ``u`` at a sphere centre x0 (shape (3,))."""
     x0, coeff = _point(x0, "faxen"), as_real(coeff, "faxen")
@@ -41,21 +42,25 @@ def faxen(u, x0, coeff):
     return guard(out, finite_failure(x0, "x0"), finite_failure(coeff, "coeff"), overflow_failure(out, "faxen"))
 
 
+@readable
 def faxen_rigid(u, x0):
     """Velocity of a force-free rigid unit sphere at x0 in the ambient flow u: Faxen's law, c = 1/6."""
     return faxen(u, x0, float(FAXEN_SPHERE))
 
 
+@readable
 def faxen_paper_elastic(u, x0, f_b, eps):
     """The paper's Faxen operator of the elastic sphere B, ``c = 1/6 + (31/228) eps^2 f_B^2``.
 
     Variant "paper" (section 3), with the f_B^2 that the O(eps^2) shape carries (docs/physics.md section 2).
     """
     f_b, eps = as_real(f_b, "faxen_paper_elastic"), as_real(eps, "faxen_paper_elastic")
-    out = faxen(u, x0, float(FAXEN_SPHERE) + float(PAPER.faxen_b2) * (eps * f_b) ** 2)
-    return guard(out, finite_failure(f_b, "f_b"), eps_failure(eps))
+    checks = finite_failure(f_b, "f_b"), eps_failure(eps)
+    f_b = guard(f_b, *checks)  # before the coefficient's own check, which would name the wrong input
+    return guard(faxen(u, x0, float(FAXEN_SPHERE) + float(PAPER.faxen_b2) * (eps * f_b) ** 2), *checks)
 
 
+@readable
 def faxen_deformed(u, x0, delta):
     """Axial velocity of a force-free sphere ``r = 1 + delta P2`` at x0 in an axisymmetric flow u.
 

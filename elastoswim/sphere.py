@@ -5,6 +5,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from ._validate import (
+    readable,
     as_real,
     check_order,
     eps_failure,
@@ -17,6 +18,7 @@ from ._validate import (
 from .fields.shape import surface_radius
 
 
+@readable
 def sphere_velocity(f, eps, *, variant: str = "paper", order: int = 3):
     """Translational velocity ``U = f [1 + U_2 f^2 eps^2] + O(eps^4)`` along e_z (units of U_ch).
 
@@ -35,6 +37,7 @@ def sphere_velocity(f, eps, *, variant: str = "paper", order: int = 3):
     return out
 
 
+@readable
 def aspect_ratio(f, eps, *, variant: str = "paper", order: int = 3):
     """Axial length over equatorial diameter of the truncated shape ``r_s`` (dimensionless).
 

@@ -24,7 +24,7 @@ import numpy as np
 from jax.sharding import Mesh, PartitionSpec
 
 from ._progress import Progress
-from ._validate import require_float64
+from ._validate import readable, require_float64
 from .swimmer import SwimmerParams, leaf_at, params_leaf
 
 AXIS = "sweep"
@@ -68,9 +68,10 @@ def _compiled(fn: Callable, devices: tuple) -> Callable:
     """``jit(shard_map(vmap(fn)))`` over a 1-D mesh of ``devices``; cached so a sweep compiles once."""
     mesh = Mesh(np.array(devices), (AXIS,))
     spec = PartitionSpec(AXIS)
-    return jax.jit(jax.shard_map(jax.vmap(fn), mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False))
+    return eqx.filter_jit(jax.shard_map(jax.vmap(fn), mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False))
 
 
+@readable
 def sweep(fn: Callable[[SwimmerParams], object], params: SwimmerParams, grid: Mapping[str, Sequence[float]] | None = None,
           *, chunk_size: int | None = None, progress: bool = False, devices: Sequence | None = None):
     """``fn`` (a pure function of one ``SwimmerParams`` returning arrays) over a parameter grid.
@@ -106,11 +107,11 @@ def sweep(fn: Callable[[SwimmerParams], object], params: SwimmerParams, grid: Ma
     padded = jax.tree.map(lambda x: np.concatenate([x, np.repeat(x[-1:], chunks * chunk - size, axis=0)]),
                           jax.tree.map(np.asarray, params))
     mapped = _compiled(fn, devices)
-    bar = Progress(chunks, progress, label="sweep")
     outputs = []
-    for i in range(chunks):
-        piece = jax.tree.map(lambda x: x[i * chunk:(i + 1) * chunk], padded)
-        outputs.append(jax.block_until_ready(mapped(piece)))
-        bar.update(i + 1)
+    with Progress(chunks, progress, label="sweep") as bar:  # an error ends the bar's line first
+        for i in range(chunks):
+            piece = jax.tree.map(lambda x: x[i * chunk:(i + 1) * chunk], padded)
+            outputs.append(jax.block_until_ready(mapped(piece)))
+            bar.update(i + 1)
     result = outputs[0] if chunks == 1 else jax.tree.map(lambda *xs: jnp.concatenate(xs), *outputs)
     return jax.tree.map(lambda x: x[:size].reshape(*shape, *x.shape[1:]), result)

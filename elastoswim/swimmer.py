@@ -64,7 +64,7 @@ ADJOINTS = {
 }
 # The swimmer's two spheres of radius 1 touch at L = 2.
 CONTACT = 2.0
-# Implicit solvers: their root finder needs tolerances when the step size is constant.
+# Implicit solvers take their Newton tolerances from the adaptive step-size controller.
 IMPLICIT = ("kvaerno5",)
 # The velocities are polynomials of degree <= 4 in f: a sinusoid's cycle mean is exact with 5 points.
 MIN_QUADRATURE_POINTS = 5
@@ -181,6 +181,9 @@ class SwimmerConfig:
             f"solver must be one of {sorted(SOLVERS)}": self.solver in SOLVERS,
             f"adjoint must be one of {sorted(ADJOINTS)}": self.adjoint in ADJOINTS,
             "step must be 'adaptive' or 'constant'": self.step in ("adaptive", "constant"),
+            f"solver {self.solver!r} is implicit: its Newton iteration takes its tolerances from adaptive steps "
+            "(step='adaptive'); the problem is not stiff, so constant steps of an explicit solver (tsit5) are "
+            "the cheap choice": not (self.solver in IMPLICIT and self.step == "constant"),
             "actuation must be 'force' or 'length'": self.actuation in ("force", "length"),
             "rtol and atol must be finite and > 0": positive(self.rtol) and positive(self.atol),
             "cycles, steps_per_cycle, saves_per_cycle and max_steps must be integers >= 1": all(
@@ -466,11 +469,8 @@ def _integrate(rhs, state0, separation, config: SwimmerConfig, saveat, norm=None
         dt0 = 1 / 64
     else:
         controller, dt0 = diffrax.ConstantStepSize(), 1 / config.steps_per_cycle
-    solver = SOLVERS[config.solver]()
-    if config.solver in IMPLICIT and config.step == "constant":  # no controller tolerances to inherit
-        solver = SOLVERS[config.solver](root_finder=diffrax.VeryChord(rtol=config.rtol, atol=config.atol))
     solution = diffrax.diffeqsolve(
-        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)), solver, 0.0, float(config.cycles),
+        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)), SOLVERS[config.solver](), 0.0, float(config.cycles),
         dt0, state0, saveat=saveat, stepsize_controller=controller, max_steps=config.max_steps,
         adjoint=ADJOINTS[config.adjoint](), event=diffrax.Event(lambda tau, state, args, **kw: separation(state) - CONTACT),
         throw=False,

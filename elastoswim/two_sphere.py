@@ -38,14 +38,14 @@ Closer, pass more: the functions raise unless ``2 terms alpha >= 36`` (``h = 1e-
 from __future__ import annotations
 
 import warnings
-from functools import lru_cache, partial
+from functools import lru_cache
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import FirstReflectionWarning, as_real
+from ._validate import FirstReflectionWarning, as_real, readable
 from .swimmer import CONTACT
 
 # Neglected tail < ~1e-16 relative down to L = 2.01 (module docstring); a few hundred terms are cheap.
@@ -81,7 +81,7 @@ def _sinh_minus_identity(y):
     return jnp.where(y < _SERIES_SWITCH, series, jnp.sinh(y) - y)
 
 
-@partial(jax.jit, static_argnames=("terms", "approach", "where"))
+@eqx.filter_jit
 def _drag_series(L, terms: int, approach: bool, where: str):
     """``lambda`` of either problem, shape of ``L``; the bracket of mode n is ``q`` times O(1) terms.
     Compiled once per (shape, terms, problem): eager calls would otherwise compile op by op."""
@@ -124,6 +124,7 @@ def _drag_series(L, terms: int, approach: bool, where: str):
     return (4.0 / 3.0) * s[..., 0] * jnp.sum(weight * numerator / denominator, axis=-1)
 
 
+@readable
 def equal_velocity_drag(L, terms: int = DEFAULT_TERMS):
     """Stimson-Jeffery factor ``lambda(L)``: both spheres at ``U`` along the line of centres,
     ``F = 6 pi mu a U lambda`` on each (dimensionless, shape of ``L``; ``L`` centre to centre in radii).
@@ -132,6 +133,7 @@ def equal_velocity_drag(L, terms: int = DEFAULT_TERMS):
     return _drag_series(as_real(L, where), _check_terms(terms), approach=False, where=where)
 
 
+@readable
 def approach_drag(L, terms: int = DEFAULT_TERMS):
     """Maude/Brenner factor ``lambda(L)``: the spheres at ``+-U`` (approaching), ``F = 6 pi mu a U lambda``
     on each (dimensionless, shape of ``L``). Brenner's free-surface case; ``~ 1/(2 (L - 2))`` near contact."""
@@ -139,37 +141,42 @@ def approach_drag(L, terms: int = DEFAULT_TERMS):
     return _drag_series(as_real(L, where), _check_terms(terms), approach=True, where=where)
 
 
+@readable
 def approach_mobility(L, terms: int = DEFAULT_TERMS):
     """Exact speed of each sphere under equal and opposite forces ``+-F``, in units of the isolated
     velocity ``F/(6 pi mu a)``: ``1/approach_drag(L)`` (dimensionless, shape of ``L``)."""
     return 1.0 / approach_drag(L, terms)
 
 
+@readable
 def equal_velocity_mobility(L, terms: int = DEFAULT_TERMS):
     """Exact speed of each sphere under equal forces ``F`` along the axis, units of ``F/(6 pi mu a)``:
     ``1/equal_velocity_drag(L)`` (dimensionless, shape of ``L``)."""
     return 1.0 / equal_velocity_drag(L, terms)
 
 
-@partial(jax.jit, static_argnames=("where",))
+@eqx.filter_jit
 def _rotne_prager_axial(L, where: str):
     """The partner's velocity per unit isolated velocity on the axis, ``3/(2L) - 1/L^3`` (Rotne-Prager)."""
     L = _check_domain(L, where)
     return 1.5 / L - 1.0 / L**3
 
 
+@readable
 def first_reflection_approach(L):
     """Rotne-Prager (first-reflection) counterpart of ``approach_mobility``: ``1 - (3/(2L) - 1/L^3)``."""
     where = "first_reflection_approach"
     return 1.0 - _rotne_prager_axial(as_real(L, where), where=where)
 
 
+@readable
 def first_reflection_equal_velocity(L):
     """Rotne-Prager counterpart of ``equal_velocity_mobility``: ``1 + 3/(2L) - 1/L^3``."""
     where = "first_reflection_equal_velocity"
     return 1.0 + _rotne_prager_axial(as_real(L, where), where=where)
 
 
+@readable
 def first_reflection_error(L, terms: int = DEFAULT_TERMS):
     """Relative error of the first-reflection approach mobility against the exact one,
     ``first_reflection_approach / approach_mobility - 1`` (dimensionless, shape of ``L``); it is

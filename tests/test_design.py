@@ -49,13 +49,28 @@ def test_optimiser_reaches_the_best_bounded_forcing_and_never_beats_the_bound(va
     assert 0.95 * achievable <= gain <= bound * (1 + 1e-12)
 
 
-def test_lopsided_forcing_beats_the_symmetric_bound_in_the_paper_variant():
-    """Without the half-wave symmetry the optimiser finds the O(eps^2) self-drift (31/760) eps^2 <f^3>,
-    far above the <f^4> bound: the paper's "Ubar ~ <f^4>" holds only for <f^3> = 0."""
+@pytest.mark.filterwarnings("ignore::elastoswim.DriftWarning")
+def test_lopsided_forcing_swims_under_length_actuation_and_does_not_win_by_drift():
+    """Without the half-wave symmetry the paper variant's O(eps^2) <f^3> term dominates. Under force actuation
+    it is drift (A stays put on average, L changes at twice the midpoint speed), so the design runs under
+    length actuation, where it is genuine swimming: zero drift of L, and far above the <f^4> bound."""
     config = es.SwimmerConfig(variant="paper")
     p = es.SwimmerParams(0.1, 10.0, es.Fourier.from_sinusoid(10.0, 4))
-    result = es.optimise_forcing(p, config=config, steps=300)
-    assert float(es.mean_velocity(result.params, "closed", config)) > 10 * (8 / 3) * float(es.mean_velocity(p, "closed", config))
+    with pytest.warns(es.DriftWarning, match="optimising under actuation='length'"):
+        result = es.optimise_forcing(p, config=config, steps=300)
+    assert result.config.actuation == "length"
+    lopsided = result.params.forcing
+    moments = es.cycle.forcing_moments(result.params, result.config)
+    assert abs(float(moments[3])) > 0.1  # the design exploits <f^3>
+    rates = es.mean_rates(result.params, "ode", result.config)
+    assert float(rates.separation) == 0.0  # the stroke is prescribed: periodic
+    sinusoid = float(es.mean_velocity(p, "ode", result.config))
+    assert float(rates.velocity) > 10 * (8 / 3) * sinusoid
+    # The same forcing under force actuation: the midpoint's Ubar is (nearly all) B running away, A stays put.
+    drifting = es.mean_rates(es.SwimmerParams(0.1, 10.0, lopsided), "ode", config)
+    u_a = float(drifting.velocity - drifting.separation / 2)  # A behind B: U_B - U_A = d<L>/dt
+    u_b = float(drifting.velocity + drifting.separation / 2)
+    assert abs(u_a) < 0.05 * abs(u_b)  # the <f^3> term lives in U_B; A's share is O(1/L^3) of it
 
 
 def test_every_constraint_holds_to_round_off(rng):
@@ -66,7 +81,7 @@ def test_every_constraint_holds_to_round_off(rng):
         forcing = result.params.forcing
         t = jnp.linspace(0.0, float(forcing.period), 20001)
         assert float(jnp.max(jnp.abs(forcing(t)))) <= 0.8 * (1 + 1e-12)
-        assert float(leading_power(forcing, result.params.L)) <= 0.5 * (1 + 1e-12)
+        assert float(leading_power(forcing, result.params.L, result.config.actuation)) <= 0.5 * (1 + 1e-12)
         stroke = 8.0 - 2 * jax.vmap(forcing.integral)(t)
         assert float(jnp.min(stroke)) >= 6.0 * (1 - 1e-12)
         assert np.all(np.asarray(result.history["peak"]) <= 0.8 * (1 + 1e-12))
@@ -91,10 +106,10 @@ def test_feasibility_map_gradient_matches_finite_differences(rng):
 
 def test_second_run_does_not_recompile():
     p = es.SwimmerParams(0.1, 10.0, es.Fourier.from_sinusoid(10.0, 4))
-    es.optimise_forcing(p, steps=20)
-    before = _run._cache_size()
-    es.optimise_forcing(es.SwimmerParams(0.07, 12.0, es.Fourier.from_sinusoid(8.0, 4)), steps=20)
-    assert _run._cache_size() == before
+    es.optimise_forcing(p, steps=20, odd_harmonics_only=True)
+    before = _run._cached._cache_size()  # equinox's jit wraps one jax.jit: its cache counts compiles
+    es.optimise_forcing(es.SwimmerParams(0.07, 12.0, es.Fourier.from_sinusoid(8.0, 4)), steps=20, odd_harmonics_only=True)
+    assert _run._cached._cache_size() == before
 
 
 def test_bad_design_input():

@@ -33,7 +33,7 @@ def test_ode_error_does_not_grow_over_many_cycles():
 
 def test_exhausted_step_budget_raises():
     p = es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))
-    with pytest.raises(Exception, match="step budget, max_steps=200"):
+    with pytest.raises(es.ModelError, match="step budget, max_steps=200"):
         es.mean_velocity(p, "ode", es.SwimmerConfig(cycles=64, max_steps=200))
 
 

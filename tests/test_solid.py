@@ -1,5 +1,6 @@
 """Solid fields: the paper's own equations hold; the correct finite-strain balance does not (NOTES 2)."""
 
+import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -243,7 +244,7 @@ def test_consistent_centroid_gauge():
 
 
 def test_solid_fields_reject_points_outside_the_reference_sphere():
-    with pytest.raises(Exception, match="reference sphere"):
+    with pytest.raises(es.ModelError, match="reference sphere"):
         es.solid_displacement(jnp.array([0.0, 0.0, 1.5]), F, 0.1)
-    with pytest.raises(Exception, match="reference sphere"):
-        jax.jit(lambda X: es.solid_pressure(X, F, 0.1))(jnp.array([1.2, 0.0, 0.0]))
+    with pytest.raises(eqx.EquinoxRuntimeError, match="reference sphere"):  # inside the caller's jit
+        eqx.filter_jit(lambda X: es.solid_pressure(X, F, 0.1))(jnp.array([1.2, 0.0, 0.0]))

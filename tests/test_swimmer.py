@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -69,30 +70,30 @@ def test_fourier_from_sinusoid_matches_sinusoid():
     ],
 )
 def test_bad_parameters_raise(method, eps, L, nu, message):
-    with pytest.raises(Exception, match=message):
+    with pytest.raises(es.ModelError, match=message):
         es.mean_velocity(es.SwimmerParams(eps, L, es.Sinusoid(nu)), method)
 
 
 def test_errors_are_raised_inside_jit():
-    fn = jax.jit(lambda e: es.mean_velocity(es.SwimmerParams(e, 10.0, es.Sinusoid(10.0)), "ode"))
+    fn = eqx.filter_jit(lambda e: es.mean_velocity(es.SwimmerParams(e, 10.0, es.Sinusoid(10.0)), "ode"))
     assert float(fn(0.1)) > 0
-    with pytest.raises(Exception, match="eps must be finite and >= 0"):
+    with pytest.raises(eqx.EquinoxRuntimeError, match="eps must be finite and >= 0"):  # the caller's jit
         fn(-0.1)
 
 
 def test_non_finite_and_non_periodic_forcing_raise():
-    with pytest.raises(Exception, match="Fourier.sin must be finite"):
+    with pytest.raises(es.ModelError, match="Fourier.sin must be finite"):
         es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Fourier(10.0, jnp.zeros(2), jnp.array([1.0, jnp.nan]))), "closed")
-    with pytest.raises(Exception, match="not periodic"):
+    with pytest.raises(es.ModelError, match="not periodic"):
         es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.sin(10.0 * t) + 0.01 * t, 10.0)), "ode")
-    with pytest.raises(Exception, match="zero mean"):
+    with pytest.raises(es.ModelError, match="zero mean"):
         es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.sin(10.0 * t) + 0.1, 10.0)), "ode")
-    with pytest.raises(Exception, match="finite"):
+    with pytest.raises(es.ModelError, match="forcing f\(t\) must be finite"):
         es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.log(jnp.sin(10.0 * t)), 10.0)), "ode")
 
 
 def test_exhausted_step_budget_raises():
-    with pytest.raises(Exception, match="step budget"):
+    with pytest.raises(es.ModelError, match="step budget"):
         es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0)), "ode", C(max_steps=5))
 
 

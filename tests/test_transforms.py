@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -92,17 +93,17 @@ def test_mirror_parity_of_the_solid_and_the_shape():
 
 def test_bad_inputs_raise_clear_errors():
     x = jnp.array([0.0, 0.0, 2.0])
-    with pytest.raises(Exception, match="eps must be"):
+    with pytest.raises(es.ModelError, match="eps must be"):
         es.fluid_velocity(x, F, -0.1)
-    with pytest.raises(Exception, match="eps must be"):
-        jax.jit(es.sphere_velocity)(F, -0.1)
-    with pytest.raises(Exception, match="eps must be"):
+    with pytest.raises(eqx.EquinoxRuntimeError, match="eps must be"):  # inside the caller's jit
+        eqx.filter_jit(es.sphere_velocity)(F, -0.1)
+    with pytest.raises(es.ModelError, match="eps must be"):
         jax.vmap(lambda e: es.sphere_velocity(F, e))(jnp.array([0.1, -0.1]))
-    with pytest.raises(Exception, match="defined in the fluid"):
+    with pytest.raises(es.ModelError, match="defined in the fluid"):
         es.fluid_velocity(jnp.array([0.0, 0.5, 0.5]), F, EPS)
-    with pytest.raises(Exception, match="defined in the fluid"):
-        jax.jit(lambda y: es.fluid_pressure(y, F, EPS))(jnp.array([0.1, 0.1, 0.1]))
-    with pytest.raises(Exception, match="f must be finite"):
+    with pytest.raises(eqx.EquinoxRuntimeError, match="defined in the fluid"):
+        eqx.filter_jit(lambda y: es.fluid_pressure(y, F, EPS))(jnp.array([0.1, 0.1, 0.1]))
+    with pytest.raises(es.ModelError, match="f must be finite"):
         es.fluid_velocity(x, jnp.nan, EPS)
     with pytest.raises(ValueError, match="order"):
         es.fluid_velocity(x, F, EPS, order=4)

@@ -20,6 +20,7 @@ The published tables of Stimson & Jeffery (1926) and Brenner (1961) were not ava
 text form, so no table values are asserted here.
 """
 
+import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -173,7 +174,7 @@ def test_default_truncation_is_converged(drag, L):
     assert abs(doubled - default) < 1e-14 * abs(doubled)
     assert abs(doubled - default) < 1e-13
     # A series too short for this closeness is refused, not summed into a wrong number.
-    with pytest.raises(Exception, match="too close to contact for terms=10"):
+    with pytest.raises(es.ModelError, match="too close to contact for terms=10"):
         drag(L, terms=10)
     assert abs(float(drag(L, terms=200)) - doubled) < 1e-13 * abs(doubled)
 
@@ -202,16 +203,16 @@ def test_shapes_and_dtype():
 @pytest.mark.parametrize("fn", PUBLIC)
 @pytest.mark.parametrize("L", [2.0, 1.5, -3.0, np.nan, np.inf])
 def test_bad_separations_raise(fn, L):
-    with pytest.raises(Exception, match="L must be finite and > 2"):
+    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
         fn(L)
 
 
 def test_errors_are_raised_under_jit_and_for_one_bad_element():
-    fn = jax.jit(ts.approach_mobility)
+    fn = eqx.filter_jit(ts.approach_mobility)  # the caller's jit: equinox's reports the reason
     assert float(fn(3.0)) > 0
-    with pytest.raises(Exception, match="L must be finite and > 2"):
+    with pytest.raises(eqx.EquinoxRuntimeError, match="L must be finite and > 2"):
         fn(1.999)
-    with pytest.raises(Exception, match="L must be finite and > 2"):
+    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
         ts.equal_velocity_drag(jnp.array([3.0, 2.0]))
 
 

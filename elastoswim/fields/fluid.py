@@ -15,6 +15,7 @@ import jax.numpy as jnp
 
 from .. import _poly
 from .._validate import (
+    readable,
     as_real,
     check_order,
     eps_failure,
@@ -62,6 +63,7 @@ def _prepare(x, f, where):
     return x, f, [*point_failures(x, inside=False, what=where), finite_failure(f, "f")]
 
 
+@readable
 def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``v^(n)`` of the fluid velocity (units of U_ch).
 
@@ -75,6 +77,7 @@ def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
     return guard(out, *failures, overflow_failure(out, "fluid_velocity_term"))
 
 
+@readable
 def fluid_pressure_term(x, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``p_f^(n)`` of the fluid pressure (units of eta_f U_ch / R0); shape (...)."""
     check_order(n)
@@ -100,11 +103,13 @@ def _series(x, f, eps, order, variant, where, vector: bool):
     return guard(out, *failures, eps_failure(eps), overflow_failure(out, where))
 
 
+@readable
 def fluid_velocity(x, f, eps, *, variant: str = "paper", order: int = 3):
     """Fluid velocity ``sum_{n <= order} eps^n v^(n)(x)``; x shape (..., 3), returns (..., 3)."""
     return _series(x, f, eps, order, variant, "fluid_velocity", vector=True)
 
 
+@readable
 def fluid_pressure(x, f, eps, *, variant: str = "paper", order: int = 3):
     """Fluid pressure ``sum_{n <= order} eps^n p_f^(n)(x)``; x shape (..., 3), returns (...)."""
     return _series(x, f, eps, order, variant, "fluid_pressure", vector=False)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import jax.numpy as jnp
 
 from .. import _poly
-from .._validate import as_real, check_order, eps_failure, finite_failure, guard, overflow_failure, variant_coefficients
+from .._validate import readable, as_real, check_order, eps_failure, finite_failure, guard, overflow_failure, variant_coefficients
 
 
 def _prepare(theta, f, where):
@@ -18,6 +18,7 @@ def _prepare(theta, f, where):
     return theta, f, [finite_failure(theta, "theta"), finite_failure(f, "f")]
 
 
+@readable
 def surface_shape_term(theta, f, n: int, *, variant: str = "paper"):
     """Order-n shape coefficient ``s^(n)(theta)`` (units of R0); theta any shape, returns that shape."""
     check_order(n)
@@ -27,6 +28,7 @@ def surface_shape_term(theta, f, n: int, *, variant: str = "paper"):
     return guard(out, *failures, overflow_failure(out, "surface_shape_term"))
 
 
+@readable
 def surface_radius(theta, f, eps, *, variant: str = "paper", order: int = 3):
     """Deformed surface ``r_s(theta) = 1 + sum_{n <= order} eps^n s^(n)(theta)`` (units of R0)."""
     check_order(order)

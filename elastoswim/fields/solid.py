@@ -15,6 +15,7 @@ from .. import _poly
 import jax.numpy as jnp
 
 from .._validate import (
+    readable,
     as_real,
     check_order,
     eps_failure,
@@ -54,6 +55,7 @@ def _prepare(X, f, where):
     return X, f, [*point_failures(X, inside=True, what=where), finite_failure(f, "f")]
 
 
+@readable
 def solid_displacement_term(X, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``u^(n)`` of the displacement (units of R0) at material points X (..., 3)."""
     terms = _displacement_terms(variant, n)
@@ -62,6 +64,7 @@ def solid_displacement_term(X, f, n: int, *, variant: str = "paper"):
     return guard(out, *failures, overflow_failure(out, "solid_displacement_term"))
 
 
+@readable
 def solid_pressure_term(X, f, n: int, *, variant: str = "paper"):
     """Order-n coefficient ``p_s^(n)`` of the solid pressure (units of the shear modulus); shape (...)."""
     terms = _pressure_terms(variant, n)
@@ -85,11 +88,13 @@ def _series(X, f, eps, order, variant, where, vector: bool):
     return guard(out, *failures, eps_failure(eps), overflow_failure(out, where))
 
 
+@readable
 def solid_displacement(X, f, eps, *, variant: str = "paper", order: int = 3):
     """Displacement ``sum_{1 <= n <= order} eps^n u^(n)(X)``; X shape (..., 3), returns (..., 3)."""
     return _series(X, f, eps, order, variant, "solid_displacement", vector=True)
 
 
+@readable
 def solid_pressure(X, f, eps, *, variant: str = "paper", order: int = 3):
     """Solid pressure ``sum_{1 <= n <= order} eps^n p_s^(n)(X)``; X shape (..., 3), returns (...)."""
     return _series(X, f, eps, order, variant, "solid_pressure", vector=False)
