@@ -8,10 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from test_experiments import cli
 
-
-def test_ubar_json_and_gradients():
+def test_ubar_json_and_gradients(cli):
     result = cli("ubar", "--eps", "0.1", "--L", "10", "--nu", "10", "--method", "closed", "--grad", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
@@ -20,7 +18,7 @@ def test_ubar_json_and_gradients():
     np.testing.assert_allclose(data["dubar_dL"], -2 * data["ubar"] / 10, rtol=1e-10)
 
 
-def test_ubar_auto_reports_the_chosen_method_and_meets_its_tolerance():
+def test_ubar_auto_reports_the_chosen_method_and_meets_its_tolerance(cli):
     result = cli("ubar", "--method", "auto", "--tol", "1e-2", "--variant", "consistent", "--L", "40", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
@@ -32,7 +30,7 @@ def test_ubar_auto_reports_the_chosen_method_and_meets_its_tolerance():
     assert abs(data["ubar"] / reference - 1) <= 1e-2
 
 
-def test_sweep_json_equals_the_library():
+def test_sweep_json_equals_the_library(cli):
     result = cli("sweep", "--eps", "0.05", "0.1", "--L", "10", "20", "40", "--nu", "10", "--method", "closed", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
@@ -46,13 +44,13 @@ def test_sweep_json_equals_the_library():
                                        rtol=1e-13)
 
 
-def test_sweep_quick_draws_a_progress_bar_and_prints_a_table():
+def test_sweep_quick_draws_a_progress_bar_and_prints_a_table(cli):
     result = cli("sweep", "--quick", "--method", "ode")
     assert result.returncode == 0, result.stderr
     assert "chunks" in result.stderr and "eps = 0.05, nu = 10:" in result.stdout
 
 
-def test_optimise_quick_json():
+def test_optimise_quick_json(cli):
     result = cli("optimise", "--quick", "--harmonics", "3", "--odd-only", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
@@ -61,13 +59,13 @@ def test_optimise_quick_json():
     assert 1.0 < data["ratio_to_sinusoid"] <= 8 / 3
 
 
-def test_optimise_where_the_sinusoid_does_not_swim():
+def test_optimise_where_the_sinusoid_does_not_swim(cli):
     result = cli("optimise", "--quick", "--harmonics", "2", "--eps", "0")
     assert result.returncode == 0, result.stderr
     assert "the sinusoid does not swim here" in result.stdout
 
 
-def test_optimise_draws_a_progress_bar():
+def test_optimise_draws_a_progress_bar(cli):
     result = cli("optimise", "--quick", "--harmonics", "2")
     assert result.returncode == 0, result.stderr
     assert "100/100 steps" in result.stderr and "x the sinusoid" in result.stdout
@@ -86,13 +84,13 @@ def test_optimise_draws_a_progress_bar():
     (("ubar", "--eps", "abc"), "invalid float value"),
     (("nonsense",), "invalid choice"),
 ])
-def test_bad_arguments_exit_2_with_a_reason(args, reason):
+def test_bad_arguments_exit_2_with_a_reason(args, reason, cli):
     result = cli(*args)
     assert result.returncode == 2
     assert reason in result.stderr and len(result.stderr.strip().splitlines()[-1]) < 300
 
 
 @pytest.mark.parametrize("command", [(), ("ubar",), ("sweep",), ("optimise",), ("reproduce",)])
-def test_help(command):
+def test_help(command, cli):
     result = cli(*command, "--help")
     assert result.returncode == 0 and "usage: elastoswim" in result.stdout

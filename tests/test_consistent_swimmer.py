@@ -98,25 +98,40 @@ def test_switches_remove_their_terms():
         assert abs(relative + 2 / L**2) < 0.05 * 2 / L**2
 
 
-def test_length_actuation_stroke_is_periodic_and_rigid_spheres_do_not_swim():
-    config = CONSISTENT.replace(actuation="length", cycles=3)
-    tr = es.simulate(params(0.05, 10.0), config)
-    np.testing.assert_allclose(tr.cycle_separation_change, 0.0, atol=1e-14)
-    assert float(jnp.min(tr.cycle_displacement)) > 0
-    rigid = es.simulate(params(0.0, 10.0), config)
-    np.testing.assert_allclose(rigid.cycle_displacement, 0.0, atol=1e-15)
+@pytest.mark.parametrize("variant", ["paper", "consistent"])
+def test_length_actuation_force_holds_the_prescribed_stroke(variant):
+    """Under length actuation L(t) is prescribed (periodic by construction); what can fail is the internal
+    force: it must make the pair's stroke rate the prescribed one, and for rigid spheres it is exactly
+    profile / g(L) (g the first-reflection pair mobility)."""
+    from elastoswim.swimmer import internal_force, sphere_velocities
+
+    config = C(variant=variant, actuation="length", sliding=False)
+    for eps, L, profile in [(0.1, 10.0, 0.7), (0.3, 4.0, -0.9), (0.0, 6.0, 0.5)]:
+        f = internal_force(jnp.asarray(profile), jnp.asarray(L), jnp.asarray(eps), config)
+        u_a, u_b = sphere_velocities(f, L, eps, config)
+        np.testing.assert_allclose(float(u_b - u_a), -2 * profile, rtol=1e-13)
+        if eps == 0.0:
+            np.testing.assert_allclose(float(f), profile / (1 - 3 / (2 * L) + 1 / L**3), rtol=1e-14)
+    trajectory = es.simulate(params(0.05, 10.0), CONSISTENT.replace(actuation="length", cycles=3))
+    assert float(jnp.min(trajectory.cycle_displacement)) > 0  # it swims towards B every cycle
 
 
 @pytest.mark.parametrize("variant", ["paper", "consistent"])
 def test_length_actuation_agrees_with_force_actuation_at_leading_order(variant):
     """Length actuation of profile f needs the force f/g(L), g = 1 - 3/(2L) + 1/L^3 (Rotne-Prager): it
-    matches force actuation of amplitude 1/g(L) up to O(eps) corrections of the force."""
+    matches force actuation of amplitude 1/g(L) up to the eps corrections of the force, which change
+    Ubar at relative O(eps^2) (fitted slope 2; 1e-6 to 3e-5 at eps = 0.01)."""
     config = C(variant=variant)
+    eps = np.array([0.005, 0.01, 0.02, 0.04])
     for L in (10.0, 20.0):
         g = 1 - 3 / (2 * L) + 1 / L**3
-        length = es.mean_velocity(params(0.01, L), "quadrature", config.replace(actuation="length"))
-        force = es.mean_velocity(params(0.01, L, amplitude=1 / g), "quadrature", config)
-        np.testing.assert_allclose(length, force, rtol=0.02)
+        mismatch = []
+        for e in eps:
+            length = es.mean_velocity(params(e, L), "quadrature", config.replace(actuation="length"))
+            force = es.mean_velocity(params(e, L, amplitude=1 / g), "quadrature", config)
+            mismatch.append(float(length / force) - 1)
+        assert abs(slope(eps, mismatch) - 2) < 0.05
+        assert abs(mismatch[1]) < 5e-5
 
 
 @pytest.mark.parametrize("actuation, method", [("force", "ode"), ("length", "quadrature")])

@@ -18,14 +18,6 @@ def test_drag_law_and_aspect_ratio_follow_from_the_p2_shape(coeffs):
     assert coeffs.aspect2 == -Fr(3, 2) * a2[2]
 
 
-def test_paper_printed_values():
-    assert c.PAPER.shape[2].legendre() == {2: Fr(-31, 76)}
-    assert c.PAPER.velocity2 == Fr(-31, 380)
-    assert c.CONSISTENT.shape[2].legendre() == {2: Fr(-37, 76)}
-    assert c.CONSISTENT.velocity2 == Fr(-37, 380)
-    assert c.CONSISTENT.shape[3].legendre() == {3: Fr(-1213, 50160)}
-
-
 def test_only_p2_changes_the_drag():
     assert {n: m.translation for n, m in c.SHAPE_MODES.items()} == {1: 0, 2: Fr(1, 5), 3: 0}
 

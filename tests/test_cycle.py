@@ -88,13 +88,24 @@ def test_ode_converges_with_tolerance():
 
 
 @pytest.mark.parametrize("kind", ["sinusoid", "fourier"])
-def test_scallop_theorem_for_rigid_spheres(kind, rng):
-    """eps = 0: two rigid spheres; no net displacement per cycle, relative to the stroke."""
+def test_rigid_pair_stroke_is_the_exact_first_reflection_solution(kind, rng):
+    """eps = 0: two identical rigid spheres. Their midpoint does not move at all (U_A + U_B = 0 term by
+    term in the first reflection, so the scallop theorem holds here as an identity of the model, not as
+    a check of the dynamics). The dynamics are in L(t): dL/dt = -2 f(t) g(L), g = 1 - 3/(2L) + 1/L^3,
+    solved exactly by G(L(t)) = G(L0) - 2 int_0^t f with G' = 1/g (SciPy quadrature and root finding)."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+
     p = params(eps=0.0, forcing=random_fourier(rng) if kind == "fourier" else None)
-    trajectory = es.simulate(p, C(cycles=2))
-    stroke = float(jnp.max(trajectory.separation) - jnp.min(trajectory.separation))
-    assert stroke > 0.05
-    assert float(jnp.max(jnp.abs(trajectory.cycle_displacement))) <= 1e-13 * stroke
+    trajectory = es.simulate(p, C(cycles=2, rtol=1e-12, atol=1e-14))
+    np.testing.assert_array_equal(trajectory.cycle_displacement, 0.0)  # the identity
+    g = lambda L: 1 - 3 / (2 * L) + 1 / L**3  # noqa: E731
+    G = lambda L: quad(lambda x: 1 / g(x), 10.0, L, epsabs=1e-14, epsrel=1e-14)[0]  # noqa: E731
+    ts, separation = np.asarray(trajectory.ts)[::16], np.asarray(trajectory.separation)[::16]
+    stroke = np.asarray(jax.vmap(p.forcing.integral)(jnp.asarray(ts)))
+    exact = [brentq(lambda L, F=F: G(L) + 2 * F, 2.01, 40.0, xtol=1e-14) for F in stroke]
+    assert np.ptp(separation) > 0.05
+    np.testing.assert_allclose(separation, exact, rtol=1e-9)
 
 
 def test_time_reversible_shape_gives_no_swimming():

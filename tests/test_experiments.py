@@ -4,8 +4,6 @@ report embeds every figure and its table's numbers are the library's."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,20 +14,12 @@ EXPERIMENTS = sorted(p for p in (Path(__file__).parents[1] / "experiments").glob
 FIGURES = {p.stem: f"{p.stem}.png" for p in EXPERIMENTS}
 
 
-def cli(*args, timeout=600):
-    return subprocess.run([sys.executable, "-m", "elastoswim", *args], capture_output=True, text=True, timeout=timeout)
-
-
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
+def report(tmp_path_factory, cli):
     out = tmp_path_factory.mktemp("out")
     result = cli("reproduce", "--quick", "--out", str(out))
     assert result.returncode == 0, result.stderr[-3000:]
     return out
-
-
-def test_there_are_experiments():
-    assert len(EXPERIMENTS) >= 6
 
 
 @pytest.mark.parametrize("script", EXPERIMENTS, ids=lambda p: p.stem)

@@ -50,14 +50,21 @@ def test_constant_steps_converge_at_their_order():
 
 
 @pytest.mark.parametrize("variant", ["paper", "consistent"])
-def test_past_the_expansion_bs_mobility_changes_sign_with_a_warning(variant):
-    u2 = float(es.constants.VARIANTS[variant].velocity2)
-    flip = (-1 / u2) ** 0.5  # eps f where 1 + U_2 (eps f)^2 = 0
-    with pytest.warns(es.ExpansionWarning, match="first neglected term"):
-        below = float(es.sphere_velocity(1.0, 0.9 * flip, variant=variant))
-    with pytest.warns(es.ExpansionWarning):
-        above = float(es.sphere_velocity(1.0, 1.1 * flip, variant=variant))
-    assert below > 0 > above
+def test_the_expansion_warns_long_before_bs_mobility_changes_sign(variant):
+    """B's mobility 1 + U_2 (eps f)^2 vanishes at eps f = (-1/U_2)^(1/2) (3.5 or 3.2): nonsense the user must
+    be told about well before. The warning starts where (eps f)^4 exceeds EXPANSION_WARN, eps f = 0.316."""
+    import warnings
+
+    from elastoswim._validate import EXPANSION_WARN
+
+    onset = EXPANSION_WARN ** (1 / 4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", es.ExpansionWarning)
+        es.sphere_velocity(1.0, 0.99 * onset, variant=variant)
+    with pytest.warns(es.ExpansionWarning, match=r"~1\.0e-02 relative"):
+        es.sphere_velocity(1.0, 1.001 * onset, variant=variant)
+    flip = (-1 / float(es.constants.VARIANTS[variant].velocity2)) ** 0.5
+    assert flip > 10 * onset
 
 
 def test_far_field_model_warns_where_the_first_reflection_is_off():

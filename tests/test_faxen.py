@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import elastoswim as es
+from elastoswim.axial import axial_field
 from elastoswim import constants as c
 
 X0 = jnp.array([0.3, -0.2, 4.0])
@@ -48,12 +49,16 @@ def test_deformed_law_on_an_axisymmetric_quadratic_flow():
 
 
 def test_paper_elastic_coefficient_carries_the_force_squared():
+    """In a rigid sphere's flow, on the axis at r: v_z = 3/(2r) - 1/(2r^3) and Lap v_z = -3/r^3 (the exact
+    Laplacian of the stored polynomial, not autodiff); the paper's operator adds (31/228) (eps f_B)^2 Lap."""
     flow = lambda x: es.fluid_velocity_term(x, 1.0, 0)  # noqa: E731
-    x0 = jnp.array([0.0, 0.0, 3.0])
-    eps = 0.2
-    for f_b in (0.5, -0.5):
-        expected = es.faxen(flow, x0, 1 / 6 + 31 / 228 * eps**2 * f_b**2)
-        np.testing.assert_allclose(es.faxen_paper_elastic(flow, x0, f_b, eps), expected, rtol=1e-15)
+    r, eps = 3.0, 0.2
+    x0 = jnp.array([0.0, 0.0, r])
+    laplacian = dict(axial_field("paper", 0, 1).laplacian)
+    np.testing.assert_allclose(sum(float(c) * r**m for m, c in laplacian.items()), -3 / r**3, rtol=1e-15)
+    for f_b in (0.5, -0.5, 0.0):
+        expected = 3 / (2 * r) - 1 / (2 * r**3) + (1 / 6 + 31 / 228 * eps**2 * f_b**2) * (-3 / r**3)
+        np.testing.assert_allclose(es.faxen_paper_elastic(flow, x0, f_b, eps)[2], expected, rtol=1e-13)
 
 
 def test_paper_faxen_coefficient_follows_from_neither_shape_term():

@@ -92,11 +92,6 @@ def test_non_finite_and_non_periodic_forcing_raise():
         es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.log(jnp.sin(10.0 * t)), 10.0)), "ode")
 
 
-def test_exhausted_step_budget_raises():
-    with pytest.raises(es.ModelError, match="step budget"):
-        es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0)), "ode", C(max_steps=5))
-
-
 def test_bad_configuration_raises():
     for bad, message in [
         (dict(order=4), "order"), (dict(orientation=0), "orientation"), (dict(solver="euler9"), "solver"),

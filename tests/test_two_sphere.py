@@ -233,10 +233,9 @@ def test_first_reflection_forms_and_error():
     np.testing.assert_allclose(ts.first_reflection_approach(L), 1 - 3 / (2 * L) + 1 / L**3, rtol=1e-15)
     np.testing.assert_allclose(ts.first_reflection_equal_velocity(L), 1 + 3 / (2 * L) - 1 / L**3, rtol=1e-15)
     error = np.asarray(ts.first_reflection_error(L))
-    np.testing.assert_allclose(
-        error, np.asarray(ts.first_reflection_approach(L)) / np.asarray(ts.approach_mobility(L)) - 1,
-        rtol=1e-12, atol=1e-15,
-    )
+    # against the independent boundary-value solve of the approach problem (not the series it is built on)
+    exact = np.array([_boundary_value_drag(np.arccosh(x / 2), odd=True) for x in L])
+    np.testing.assert_allclose(error, (1 - 3 / (2 * L) + 1 / L**3) * exact - 1, rtol=1e-11, atol=1e-14)
     assert np.all(error > 0) and np.all(np.diff(error) < 0)  # first reflection too fast, less so apart
     assert error[-1] == pytest.approx(15 / (4 * L[-1] ** 4), rel=0.05)
     assert error[0] > 0.25  # at L = 2.5 the first reflection is ~29% too fast
