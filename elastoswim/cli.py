@@ -8,13 +8,11 @@ output. The command starts its process in float64 (``JAX_ENABLE_X64=1``); it nev
 from __future__ import annotations
 
 import argparse
-import ast
 import json
 import os
 import subprocess
 import sys
 import time
-from fractions import Fraction
 from pathlib import Path
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
@@ -196,102 +194,28 @@ def _optimise(args) -> int:
     return 0
 
 
-def report_table():
-    """Rows ``(quantity, printed, paper variant, consistent variant, verdict)`` of the paper's numbers."""
-    import jax.numpy as jnp
-
-    import elastoswim as es
-    from elastoswim.constants import PAPER, STRESSLET3_PAPER, VARIANTS
-
-    eps, L = 1e-3, 1e3  # small enough that each coefficient is read off to ~1e-6
-
-    def u2(variant):
-        return float((es.sphere_velocity(1.0, eps, variant=variant) - 1.0) / eps**2)
-
-    def aspect(variant):
-        return float((1.0 - es.aspect_ratio(1.0, eps, variant=variant)) / eps**2)
-
-    def p3(variant):
-        return float(VARIANTS[variant].shape[3].legendre().get(3, 0))
-
-    def ubar(variant, power):
-        config = es.SwimmerConfig(variant=variant)
-        return float(es.mean_velocity(es.SwimmerParams(eps, L, es.Sinusoid(10.0)), "closed", config) * L**2 / eps**power)
-
-    def stresslet(variant):
-        x = jnp.array([0.0, 0.0, 1e4])
-        return float(-es.fluid_velocity_term(x, 1.0, 3, variant=variant)[2] * 1e8 / 2)
-
-    rows = [
-        ("U_2 (U = f [1 + U_2 f^2 eps^2])", Fraction(-31, 380), u2("paper"), u2("consistent"), "differs: Piola balance (NOTES 2)"),
-        ("aspect ratio 1 - c f^2 eps^2: c", Fraction(93, 152), aspect("paper"), aspect("consistent"), "differs: follows s^(2)"),
-        ("P3 coefficient of s^(3)", PAPER.shape[3].legendre()[3], p3("paper"), p3("consistent"), "differs: Piola balance (NOTES 2)"),
-        ("stresslet of v^(3): -r^2 v_r / (3C^2-1)", STRESSLET3_PAPER, stresslet("paper"), stresslet("consistent"),
-         "differs: the gauge (P1) part of s^(3)"),
-        ("Faxen F_B: c in (1/6 + c eps^2 f_B^2) Lap", Fraction(31, 228), float(PAPER.faxen_b2), None,
-         "replaced: Faxen law of the P2 shape (NOTES 3)"),
-        ("Ubar L^2 / eps^3 (sinusoid)", Fraction(24993, 136192), ubar("paper", 3), ubar("consistent", 3),
-         "differs: consistent Ubar = (3/16) eps/L^2 (NOTES 4)"),
-        ("Ubar L^2 / eps (sinusoid)", None, ubar("paper", 1), ubar("consistent", 1), "consistent leading order 3/16"),
-    ]
-    return rows
-
-
-def _fmt(value):
-    if value is None:
-        return "-"
-    if isinstance(value, Fraction):
-        return f"{value} = {float(value):.6g}"
-    return f"{value:.6g}"
-
-
 def _reproduce(args) -> int:
+    from ._progress import Progress
+    from .report import write_report
+
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     scripts = sorted(p for p in EXPERIMENTS.glob("*.py") if not p.name.startswith("_"))
-    start = time.perf_counter()
-    from ._progress import Progress
-
-    bar = Progress(len(scripts), label="reproduce", unit="experiments")
     timings = {}
-    for i, script in enumerate(scripts, 1):
-        print(f"[{i}/{len(scripts)}] {script.stem} ...", flush=True)
-        command = [sys.executable, str(script), "--out", str(out)] + (["--quick"] if args.quick else [])
-        begin = time.perf_counter()
-        result = subprocess.run(command, capture_output=True, text=True)
-        timings[script.stem] = time.perf_counter() - begin
-        if result.returncode:
-            print(result.stderr[-2000:], file=sys.stderr)
-            return 1
-        bar.update(i)
-    rows = report_table()
-    figures = sorted(p.name for p in out.glob("*.png"))
-    lines = [
-        "# elastoswim: the paper's results, reproduced and corrected",
-        "",
-        "Variant `paper` is the published model (printed slips mended); variant `consistent` is the corrected",
-        "model (docs/physics.md). Coefficients are read off the library's functions at eps = 1e-3 (L = 1e3).",
-        "",
-        "| quantity | printed in the paper | library, paper | library, consistent | verdict |",
-        "|---|---|---|---|---|",
-    ]
-    for name, printed, paper, consistent, verdict in rows:
-        agrees = printed is not None and paper is not None and abs(float(printed) - paper) <= 1e-4 * abs(float(printed))
-        lines.append(f"| {name} | {_fmt(printed)} | {_fmt(paper)}{' (reproduced)' if agrees else ''} | "
-                     f"{_fmt(consistent)} | {verdict} |")
-    lines += ["", "## Figures", ""]
-    for name in figures:
-        script = EXPERIMENTS / f"{Path(name).stem}.py"
-        doc = ast.get_docstring(ast.parse(script.read_text())) if script.exists() else None
-        caption = doc.strip().splitlines()[0] if doc else name
-        lines += [f"### {caption}", "", f"![{name}]({name})", ""]
-    lines += ["", f"Generated in {time.perf_counter() - start:.1f} s{' (quick mode)' if args.quick else ''}: "
-              + ", ".join(f"{name} {seconds:.0f} s" for name, seconds in timings.items()) + "."]
-    (out / "report.md").write_text("\n".join(lines) + "\n")
-    table = [dict(zip(("quantity", "printed", "paper", "consistent", "verdict"),
-                      (r[0], None if r[1] is None else float(r[1]), r[2], r[3], r[4]))) for r in rows]
-    (out / "report.json").write_text(json.dumps({"table": table, "figures": figures}, indent=1))
-    print(f"wrote {out / 'report.md'}")
+    with Progress(len(scripts), label="reproduce", unit="experiments") as bar:
+        for i, script in enumerate(scripts, 1):
+            print(f"[{i}/{len(scripts)}] {script.stem} ...", flush=True)
+            command = [sys.executable, str(script), "--out", str(out)] + (["--quick"] if args.quick else [])
+            begin = time.perf_counter()
+            result = subprocess.run(command, capture_output=True, text=True)
+            timings[script.stem] = time.perf_counter() - begin
+            if result.returncode:
+                bar.close()
+                print(result.stderr[-2000:], file=sys.stderr)
+                return 1
+            bar.update(i)
+    report = write_report(out, timings, args.quick, {p.stem: p for p in scripts})
+    print(f"wrote {report}")
     return 0
 
 

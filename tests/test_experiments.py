@@ -34,16 +34,30 @@ def test_report_embeds_every_figure_and_its_numbers_are_the_librarys(report):
     assert sorted(data["figures"]) == sorted(FIGURES.values())
     for name in data["figures"]:
         assert f"]({name})" in text and (report / name).exists()
-    from elastoswim.cli import report_table
+    from elastoswim.report import paper_table
 
-    for row, (name, printed, paper, consistent, verdict) in zip(data["table"], report_table()):
-        assert row["quantity"] == name and row["verdict"] == verdict and name in text
-        for key, value in (("paper", paper), ("consistent", consistent)):
-            if value is None:
-                assert row[key] is None
-            else:
-                np.testing.assert_allclose(row[key], value, rtol=1e-12)
-    # The paper's printed numbers are reproduced by variant "paper" (to the read-off accuracy).
-    for row in data["table"]:
-        if row["printed"] is not None:
-            np.testing.assert_allclose(row["paper"], row["printed"], rtol=1e-4)
+    fresh = paper_table()
+    assert [row["quantity"] for row in data["table"]] == [row["quantity"] for row in fresh]
+    for row, again in zip(data["table"], fresh):
+        assert row["quantity"] in text and row["verdict"] == again["verdict"]
+        for key in ("paper", "consistent"):
+            assert (row[key] is None) == (again[key] is None)
+            if row[key] is not None:
+                np.testing.assert_allclose(row[key], again[key], rtol=1e-12)
+    # the marks: every printed number is reproduced by variant "paper" and none by variant "consistent"
+    printed = [row for row in data["table"] if row["printed"] is not None]
+    assert all(row["reproduced"] for row in printed) and text.count("(reproduced) |") == len(printed)
+    assert not any(row["consistent"] is not None and abs(row["consistent"] / row["printed"] - 1) < 1e-3 for row in printed)
+
+
+def test_the_reports_read_off_routes_are_independent_and_agree():
+    """U_2 from the drag of the projected shape and from sphere_velocity: two routes, one number; and a
+    read-off that cannot reproduce a wrong printed value: the consistent variant's differs from it."""
+    from elastoswim import report
+
+    for variant in ("paper", "consistent"):
+        np.testing.assert_allclose(report.velocity2(variant), report.velocity2_direct(variant), rtol=1e-10)
+    np.testing.assert_allclose(report.velocity2("paper"), -31 / 380, rtol=1e-10)
+    np.testing.assert_allclose(report.shape3("consistent"), -1213 / 50160, rtol=1e-10)
+    np.testing.assert_allclose(report.aspect2("consistent"), 111 / 152, rtol=1e-10)
+    np.testing.assert_allclose(report.paper_faxen_coefficient(0.05), 31 / 228, rtol=1e-9)

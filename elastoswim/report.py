@@ -1,0 +1,166 @@
+"""The report of ``elastoswim reproduce``: the paper's printed numbers beside both variants, and the figures.
+
+Each number in the table is read off the library's functions by a route independent of the stored
+coefficient it is compared with, so a "reproduced" mark means the library's model gives the printed
+value, not that a constant equals itself:
+
+- ``U_2``: the drag law ``U = f (1 + a_2/5)`` of the P2 shape, projected from ``surface_radius`` (the
+  shape, not the stored velocity coefficient), checked against ``sphere_velocity``;
+- the aspect ratio: ``aspect_ratio`` at two eps, Richardson-extrapolated;
+- the P3 coefficient of ``s^(3)``: ``surface_radius`` projected on P3 (Gauss-Legendre);
+- the stresslet of ``v^(3)``: ``-r^2 v_r / (3 C^2 - 1)`` of ``fluid_velocity_term`` far away;
+- the paper's Faxen coefficient: the operator ``faxen_paper_elastic`` applied to the test field
+  ``(0, 0, z^2)`` (``Lap v_z = 2``);
+- the swimmer's Ubar: method "closed", built from the fields' monomials (not from the printed value).
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import warnings
+from fractions import Fraction
+from pathlib import Path
+
+import jax.numpy as jnp
+import numpy as np
+
+from . import sphere
+from ._validate import DriftWarning
+from .constants import PAPER, STRESSLET3_PAPER
+from .cycle import mean_velocity
+from .faxen import faxen_paper_elastic
+from .fields import fluid_velocity_term, surface_radius
+from .forcing import Sinusoid
+from .swimmer import SwimmerConfig, SwimmerParams
+
+# "(reproduced)" when the library's value is the printed one to this relative accuracy (the read-off
+# routes are exact up to round-off, ~1e-13, or Richardson-extrapolated, ~1e-11).
+REPRODUCED = 1e-9
+VARIANTS = ("paper", "consistent")
+# The truncated shape and velocity are polynomials in eps: their coefficients are read off exactly at a
+# moderate eps (round-off ~1e-16 / eps^n); the aspect ratio is a ratio of them, so it is extrapolated.
+EPS = 0.1
+RICHARDSON_EPS = (4e-2, 2e-2, 1e-2)
+
+
+def _legendre_projection(variant: str, degree: int, eps: float = EPS) -> float:
+    """The P_degree coefficient of ``surface_radius(theta, f = 1, eps)`` by Gauss-Legendre in cos(theta)."""
+    c, w = np.polynomial.legendre.leggauss(24)
+    radius = np.asarray(surface_radius(jnp.asarray(np.arccos(c)), 1.0, eps, variant=variant))
+    legendre = np.polynomial.legendre.Legendre.basis(degree)(c)
+    return (2 * degree + 1) / 2 * float(np.sum(w * radius * legendre))
+
+
+def velocity2(variant: str) -> float:
+    """``U_2`` from the drag of the projected P2 shape, ``a_2 / 5`` per (eps f)^2 (only eps^2 P2 in the shape)."""
+    return _legendre_projection(variant, 2) / EPS**2 / 5
+
+
+def velocity2_direct(variant: str) -> float:
+    """``U_2`` from ``sphere_velocity`` (``f (1 + U_2 (eps f)^2)`` exactly), the cross-check of ``velocity2``."""
+    return (float(sphere.sphere_velocity(1.0, EPS, variant=variant)) - 1) / EPS**2
+
+
+def aspect2(variant: str) -> float:
+    """``c`` in the aspect ratio ``1 - c f^2 eps^2``: ``aspect_ratio`` at three eps halving, Richardson-extrapolated
+    twice (the ratio of polynomials has every even power of eps: the eps^2 and eps^4 terms are removed)."""
+    values = [(1 - float(sphere.aspect_ratio(1.0, eps, variant=variant))) / eps**2 for eps in RICHARDSON_EPS]
+    for power in (2, 4):  # halving eps: c + a eps^power -> (2^power fine - coarse) / (2^power - 1)
+        values = [(2**power * fine - coarse) / (2**power - 1) for coarse, fine in zip(values, values[1:])]
+    return values[0]
+
+
+def shape3(variant: str) -> float:
+    """The P3 coefficient of ``s^(3)`` per f^3 (only eps^3 carries P3)."""
+    return _legendre_projection(variant, 3) / EPS**3
+
+
+def stresslet3(variant: str) -> float:
+    """``-r^2 v_r / (3 C^2 - 1)`` of ``v^(3)`` per f^4 on the axis far away (relative error ~1/r^2)."""
+    r = 1e6
+    return float(-fluid_velocity_term(jnp.array([0.0, 0.0, r]), 1.0, 3, variant=variant)[2] * r**2 / 2)
+
+
+def paper_faxen_coefficient(eps: float = 0.1) -> float:
+    """``c`` in the paper's ``F_B = 1 + (1/6 + c eps^2 f_B^2) Lap``, from the operator on ``(0, 0, z^2)``."""
+    z0 = 3.0
+    value = float(faxen_paper_elastic(lambda x: jnp.zeros(3).at[2].set(x[2] ** 2), jnp.array([0.0, 0.0, z0]), 1.0, eps)[2])
+    return ((value - z0**2) / 2 - 1 / 6) / eps**2
+
+
+def swimming(variant: str, power: int) -> float:
+    """``Ubar L^2 / eps^power`` of the sinusoid, method "closed", at eps = 1e-3, L = 1e3."""
+    eps, L = 1e-3, 1e3
+    params = SwimmerParams(eps, L, Sinusoid(10.0))
+    with warnings.catch_warnings():  # the drift of force actuation is the docs' subject, not the table's
+        warnings.simplefilter("ignore", DriftWarning)
+        return float(mean_velocity(params, "closed", SwimmerConfig(variant=variant)) * L**2 / eps**power)
+
+
+def paper_table() -> list[dict]:
+    """Rows ``{quantity, printed, paper, consistent, verdict}`` (None where a variant has no such number)."""
+    rows = [
+        ("U_2 (U = f [1 + U_2 f^2 eps^2])", Fraction(-31, 380), velocity2, "differs: first-Piola balance (docs/physics.md 1)"),
+        ("aspect ratio 1 - c f^2 eps^2: c", Fraction(93, 152), aspect2, "differs: follows s^(2)"),
+        ("P3 coefficient of s^(3)", PAPER.shape[3].legendre()[3], shape3, "differs: first-Piola balance (docs/physics.md 1)"),
+        ("stresslet of v^(3): -r^2 v_r / (3C^2-1)", STRESSLET3_PAPER, stresslet3,
+         "differs: the gauge (P1) part of s^(3) (docs/physics.md 1)"),
+        ("Faxen F_B: c in (1/6 + c eps^2 f_B^2) Lap", PAPER.faxen_b2,
+         lambda variant: paper_faxen_coefficient() if variant == "paper" else None,
+         "replaced: Faxen law of the P2 shape (docs/physics.md 2)"),
+        ("Ubar L^2 / eps^3 (sinusoid)", Fraction(24993, 136192), lambda variant: swimming(variant, 3),
+         "differs: consistent Ubar = (3/16) eps/L^2 (docs/physics.md 2)"),
+        ("Ubar L^2 / eps (sinusoid)", None, lambda variant: swimming(variant, 1), "consistent leading order 3/16"),
+    ]
+    table = []
+    for name, printed, read_off, verdict in rows:
+        values = {variant: read_off(variant) for variant in VARIANTS}
+        reproduced = (printed is not None and values["paper"] is not None
+                      and abs(values["paper"] - float(printed)) <= REPRODUCED * abs(float(printed)))
+        table.append(dict(quantity=name, printed=None if printed is None else float(printed),
+                          printed_exact=None if printed is None else str(printed), **values, reproduced=reproduced,
+                          verdict=verdict))
+    return table
+
+
+def _fmt(value, exact=None) -> str:
+    if value is None:
+        return "-"
+    return f"{exact} = {value:.6g}" if exact else f"{value:.6g}"
+
+
+def _caption(script: Path | None, name: str) -> str:
+    doc = ast.get_docstring(ast.parse(script.read_text())) if script is not None and script.exists() else None
+    return doc.strip().splitlines()[0] if doc else name
+
+
+def write_report(out: Path, timings: dict, quick: bool, scripts: dict[str, Path]) -> Path:
+    """``out/report.md`` and ``out/report.json``: the table and every figure in ``out`` with its caption
+    (the first docstring line of the script that drew it, ``scripts[stem]``)."""
+    table = paper_table()
+    figures = sorted(p.name for p in out.glob("*.png"))
+    lines = [
+        "# elastoswim: the paper's results, reproduced and corrected",
+        "",
+        "Variant `paper` is the published model (printed slips mended); variant `consistent` is the corrected",
+        "model (docs/physics.md). Each library value is read off its functions by a route independent of the",
+        "stored coefficient (elastoswim/report.py); *(reproduced)* marks agreement with the printed number to "
+        f"{REPRODUCED:.0e}.",
+        "",
+        "| quantity | printed in the paper | library, paper | library, consistent | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    for row in table:
+        mark = " (reproduced)" if row["reproduced"] else ""
+        lines.append(f"| {row['quantity']} | {_fmt(row['printed'], row['printed_exact'])} | {_fmt(row['paper'])}{mark} | "
+                     f"{_fmt(row['consistent'])} | {row['verdict']} |")
+    lines += ["", "## Figures", ""]
+    for name in figures:
+        lines += [f"### {_caption(scripts.get(Path(name).stem), name)}", "", f"![{name}]({name})", ""]
+    total = sum(timings.values())
+    lines += ["", f"Generated in {total:.1f} s{' (quick mode)' if quick else ''}: "
+              + ", ".join(f"{name} {seconds:.0f} s" for name, seconds in timings.items()) + "."]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    (out / "report.json").write_text(json.dumps({"table": table, "figures": figures, "timings": timings}, indent=1))
+    return out / "report.md"
