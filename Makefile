@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 OUT ?= out
 
-.PHONY: test reproduce reproduce-quick derive clean
+.PHONY: test fuzz reproduce reproduce-quick derive clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -16,6 +16,10 @@ $(STAMP): pyproject.toml
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadfile
+
+# Property-based tests at full size: over 10,000 examples (tests/test_fuzz.py, profile "fuzz" in conftest).
+fuzz: $(STAMP)
+	HYPOTHESIS_PROFILE=fuzz $(BIN)/python -m pytest -q -n auto tests/test_fuzz.py
 
 reproduce: $(STAMP)
 	$(BIN)/elastoswim reproduce --out $(OUT)

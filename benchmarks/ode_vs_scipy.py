@@ -10,7 +10,10 @@ in one run (medians over batches of repeats; every compiled program warmed first
 2. the cost per point of a vmapped/sharded ``sweep`` against a single solve;
 3. the cost of dUbar/d(eps, L) (forward mode, two tangents) and of the gradient with respect to 32 Fourier
    coefficients (reverse mode) against the forward solve of the same parameters;
-4. the compile time of a new configuration.
+4. the compile time of a new configuration;
+5. the per-call overhead of an eager call of the public entry point (checks, dispatch through
+   ``equinox.filter_jit``, which reports a failed check readably, and the warnings) against dispatching
+   the same computation through a plain ``jax.jit`` with static arguments, as before.
 
 The SciPy baseline evaluates the same exact velocity polynomials (``swimmer.velocity_monomials``) with
 NumPy, in the same state (midpoint displacement, change of L) and units of the period.
@@ -156,6 +159,17 @@ def main() -> None:
     start = time.perf_counter()
     jax.block_until_ready(es.mean_velocity(params, "ode", fresh))
     print(f"\n4. compile (first call of a new configuration, ODE): {time.perf_counter() - start:.2f} s")
+
+    print("\n5. per-call overhead of eager calls (method closed: almost no work), interleaved")
+    from elastoswim.cycle import _rates, _rates_jit
+
+    plain = jax.jit(_rates, static_argnames=("method", "config"))
+    closed = es.SwimmerConfig(actuation="length")  # no drift: no DriftWarning in the loop
+    for name, fn in (("filter_jit (now)", lambda: _rates_jit(params, "closed", closed)),
+                     ("public mean_velocity", lambda: es.mean_velocity(params, "closed", closed))):
+        factor, t_fn, t_plain = ratio(fn, lambda: plain(params, method="closed", config=closed), repeats)
+        print(f"   {name}: {1e6 * t_fn:.0f} us per call = {factor:.2f} x jax.jit with static arguments "
+              f"({1e6 * t_plain:.0f} us)")
 
 
 if __name__ == "__main__":

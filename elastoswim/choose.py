@@ -24,16 +24,31 @@ If |Ubar| = 0 the tolerance is absolute.
 
 Candidates are tried in order of cost (``METHODS``, then the ODE's tolerances from loose to tight),
 each at the lowest order that suffices.
+
+What the estimate does not cover, because the reference is the model itself: its own modelling errors.
+``MethodChoice.model_errors`` names them with their sizes where the package can measure them, and
+``choose_method`` warns when one of them exceeds ``tol`` (no method of this model can then promise it):
+
+- ``"first reflection"``: the first reflection's pair-mobility error at the stroke's closest approach,
+  against the exact two-sphere mobility (``two_sphere.first_reflection_error``): 1 % at L = 4.8,
+  2.3 % at L = 4, 9.5 % at L = 3; its effect on Ubar is of that relative order;
+- ``"eps expansion"``: the first neglected order, ``(eps max|f|)^(order + 1)`` relative (the estimate of
+  ``ExpansionWarning``);
+- the quasi-static solid (``nu eps << 1``) is assumed and not estimated.
 """
 
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from ._validate import ExpansionWarning
+import jax
+import jax.numpy as jnp
+
+from ._validate import ModelWarning
 from .cycle import METHODS, mean_velocity
-from .swimmer import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams
+from .swimmer import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams, prescribed_separation
+from .two_sphere import first_reflection_error_near
 
 # Bound on what the "stroke" quadrature leaves, per d^2 |Ubar| (module docstring).
 STROKE_REMAINDER = 0.5
@@ -54,13 +69,15 @@ class MethodChoice:
     """``method`` and ``config`` to pass to ``mean_velocity``; ``estimate`` its estimated error against
     the reference (relative to |Ubar| unless ``relative=False`` was asked); ``value`` the Ubar it gave;
     ``estimates`` every candidate tried, ``{(method, order[, rtol | "constant", steps]): estimate}``
-    (``candidate_changes`` turns a key into its config changes)."""
+    (``candidate_changes`` turns a key into its config changes); ``model_errors`` the model's own errors
+    that ``estimate`` leaves out (module docstring), relative to |Ubar|."""
 
     method: str
     config: SwimmerConfig
     estimate: float
     value: float
     estimates: dict
+    model_errors: dict = field(default_factory=dict)
 
 
 def reference_velocity(params: SwimmerParams, config: SwimmerConfig = SwimmerConfig()) -> float:
@@ -70,10 +87,14 @@ def reference_velocity(params: SwimmerParams, config: SwimmerConfig = SwimmerCon
 
 def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = SwimmerConfig(), *,
                   relative: bool = True) -> MethodChoice:
-    """The cheapest ``(method, order)`` whose estimated error against the reference is <= ``tol``
-    (relative to |Ubar| by default). Eager: call it for a representative (worst) point of a sweep,
-    then sweep with the returned ``method`` and ``config``. If no candidate meets ``tol``, the most
-    accurate is returned with a warning."""
+    """The cheapest ``(method, order)`` whose *estimated* error against the reference is <= ``tol``
+    (relative to |Ubar| by default). The estimates bound the actual errors (tested over a grid); with
+    force actuation the bound on what method "stroke" leaves overstates by up to ~50x (module
+    docstring), so a cheaper candidate whose actual error is within that factor below ``tol`` can be
+    passed over; with length actuation the estimates are tight. Eager: call it for a representative
+    (worst) point of a sweep, then sweep with the returned ``method`` and ``config``. If no candidate
+    meets ``tol``, the most accurate is returned with a warning; ``model_errors`` (and a warning where
+    one exceeds ``tol``) covers what the reference itself leaves out."""
     if not tol > 0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
     if not isinstance(config, SwimmerConfig):
@@ -84,9 +105,20 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
         config = config.replace(step="adaptive")
 
     def ubar(method, **changes):
-        with warnings.catch_warnings():  # candidates of low order are tried on purpose; the choice warns when used
-            warnings.simplefilter("ignore", ExpansionWarning)
+        with warnings.catch_warnings():  # candidates are tried on purpose; the choice reports the model's errors
+            warnings.simplefilter("ignore", ModelWarning)
             return float(mean_velocity(params, method, config.replace(**changes)))
+
+    model_errors = _model_errors(params, config)
+
+    def chosen(method, changes, estimate, value):
+        large = {name: error for name, error in model_errors.items() if error > tol}
+        if large:
+            warnings.warn(f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
+                          + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
+                          + f" exceeds tol = {tol:.1e}: no method of this model can promise it", ModelWarning,
+                          stacklevel=3)
+        return MethodChoice(method, config.replace(**changes), estimate, value, estimates, model_errors)
 
     values = {method: {top: ubar(method)} for method in METHODS[:-1]}
     closed, quadrature, stroke = (values[m][top] for m in METHODS[:-1])
@@ -110,7 +142,7 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
             estimate = (abs(values[method][k] - stroke) + remainder) / scale
             estimates[(method, k)] = estimate
             if estimate <= tol:
-                return MethodChoice(method, config.replace(order=k), estimate, values[method][k], estimates)
+                return chosen(method, dict(order=k), estimate, values[method][k])
     # The ODE with constant tsit5 steps (cheapest below the quadratures on the accuracy-cost chart):
     # its error by step doubling; then adaptive, by tightening the tolerance.
     constant = {}
@@ -121,7 +153,7 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
         estimate = ODE_SAFETY * abs(constant[n] - constant[2 * n]) / scale
         estimates[("ode", top, "constant", n)] = estimate
         if estimate <= tol:
-            return MethodChoice("ode", config.replace(**_constant(n)), estimate, constant[n], estimates)
+            return chosen("ode", _constant(n), estimate, constant[n])
     ode = {r: ubar("ode", rtol=r, atol=r * ODE_ATOL_RATIO) for r in ODE_RTOLS}
     ode[REFERENCE["rtol"]] = reference_velocity(params, config)
     rtols = [*ODE_RTOLS, REFERENCE["rtol"]]
@@ -129,12 +161,21 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
         estimate = ODE_SAFETY * abs(ode[r] - ode[tighter]) / scale
         estimates[("ode", top, r)] = estimate
         if estimate <= tol:
-            return MethodChoice("ode", config.replace(rtol=r, atol=r * ODE_ATOL_RATIO), estimate, ode[r], estimates)
+            return chosen("ode", dict(rtol=r, atol=r * ODE_ATOL_RATIO), estimate, ode[r])
     best = min(estimates, key=estimates.get)
     warnings.warn(f"choose_method: no candidate meets tol = {tol:.1e}; the most accurate, {best}, has an "
                   f"estimated error of {estimates[best]:.1e}", stacklevel=2)
     changes = candidate_changes(best)
-    return MethodChoice(best[0], config.replace(**changes), estimates[best], ubar(best[0], **changes), estimates)
+    return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
+
+
+def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
+    """The model's own errors that the estimates leave out, relative (module docstring)."""
+    forcing = params.forcing
+    t = jnp.arange(256) * (forcing.period / 256)
+    closest = float(jnp.min(jax.vmap(lambda t: prescribed_separation(t, params.L, forcing, config))(t)))
+    return {"first reflection": first_reflection_error_near(closest),
+            "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1)}
 
 
 def _constant(steps: int) -> dict:

@@ -207,6 +207,15 @@ def reflection_limit(tolerance: float = REFLECTION_WARN) -> float:
     return float(np.exp(x0 + (np.log(tolerance) - y0) * (x1 - x0) / (y1 - y0)))
 
 
+def first_reflection_error_near(L) -> float:
+    """``first_reflection_error`` at a concrete ``L`` (host float), with as many series terms as its
+    closeness to contact needs (``2 terms alpha >= 36``, in powers of two to bound recompiles)."""
+    L = float(L)
+    alpha = float(np.arccosh(L / 2))
+    terms = max(DEFAULT_TERMS, 1 << int(np.ceil(np.log2(_TAIL_EXPONENT / (2 * alpha) + 1))))
+    return float(first_reflection_error(L, terms))
+
+
 def warn_first_reflection(L, where: str) -> None:
     """Warn (concrete L only) when the swimmer's spheres are too close for the first reflection."""
     if isinstance(L, jax.core.Tracer):
@@ -214,10 +223,8 @@ def warn_first_reflection(L, where: str) -> None:
     L = float(np.min(np.asarray(L)))
     limit = REFLECTION_LIMIT
     if CONTACT < L < limit:
-        # enough terms for this closeness (2 terms alpha >= 36), in powers of two to bound recompiles
-        alpha = float(np.arccosh(L / 2))
-        terms = max(DEFAULT_TERMS, 1 << int(np.ceil(np.log2(_TAIL_EXPONENT / (2 * alpha) + 1))))
-        error = float(first_reflection_error(L, terms))
+        error = first_reflection_error_near(L)
         warnings.warn(f"{where}: L = {L:.6g} < {limit:.3g}: the first reflection's pair mobility is off the exact "
                       f"two-sphere value (Stimson-Jeffery/Brenner) by {100 * error:.1f} % here, and more at the "
-                      "stroke's closest approach; Ubar inherits an error of that order.", FirstReflectionWarning, stacklevel=4)
+                      "stroke's closest approach; Ubar inherits an error of that order.", FirstReflectionWarning,
+                      stacklevel=4)

@@ -1,13 +1,23 @@
 import subprocess
 import sys
 
+import os
+
 import jax
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, settings
 
 # float64 before any array exists; shapes must match exactly (no silent broadcasting).
 jax.config.update("jax_enable_x64", True)
 jax.config.update("jax_numpy_rank_promotion", "raise")
+
+# Property-based tests (tests/test_fuzz.py): a small reproducible profile inside `make test`, a large one
+# for `make fuzz` (HYPOTHESIS_PROFILE=fuzz: 1200 examples for each of its ~10 properties).
+_COMMON = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+settings.register_profile("ci", max_examples=25, derandomize=True, **_COMMON)
+settings.register_profile("fuzz", max_examples=1200, **_COMMON)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 
 @pytest.fixture

@@ -89,3 +89,21 @@ def test_constant_step_configurations_are_judged_with_adaptive_odes():
     choice = choose_method(p, 1e-6, es.SwimmerConfig(step="constant", steps_per_cycle=4))
     assert choice.method == "ode" and choice.estimate > 0
     assert choice.config.step == "adaptive" or choice.config.steps_per_cycle >= 8
+
+
+def test_model_errors_name_what_the_estimate_leaves_out():
+    """The estimate is against the model itself; its own first-reflection error (at the stroke's closest
+    approach, L - 4/nu for the sinusoid) and the first neglected eps order come with the choice, and a
+    tolerance below them is flagged: no method of this model can promise it."""
+    import elastoswim.two_sphere as ts
+
+    config = es.SwimmerConfig(variant="consistent", actuation="length")
+    near = es.SwimmerParams(0.1, 4.0, es.Sinusoid(10.0))
+    with pytest.warns(es.ModelWarning, match=r"first reflection error \(~3\.\de-02\) exceeds tol"):
+        choice = choose_method(near, 1e-3, config)
+    np.testing.assert_allclose(choice.model_errors["first reflection"], float(ts.first_reflection_error(3.6)), rtol=1e-6)
+    np.testing.assert_allclose(choice.model_errors["eps expansion"], 0.1**4, rtol=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", es.ModelWarning)
+        far = choose_method(es.SwimmerParams(0.1, 40.0, es.Sinusoid(10.0)), 1e-3, config)
+    assert far.model_errors["first reflection"] < 1e-3
