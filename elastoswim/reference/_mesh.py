@@ -82,6 +82,12 @@ def _boundaries(mesh: MeshTri2, centres: dict[str, float]) -> MeshTri2:
     return mesh.with_boundaries(names)
 
 
+def boundary_nodes(mesh: MeshTri2, name: str) -> np.ndarray:
+    """Sorted node indices (vertices and edge nodes: the scalar P2 dofs) on the boundary ``name``."""
+    facets = mesh.boundaries[name]
+    return np.unique(np.concatenate([mesh.facets[:, facets].ravel(), mesh.nvertices + facets]))
+
+
 def build(L: float | None, resolution: float, r_out: float, growth: float = 1.1) -> Meshes:
     """Meshes of the pair (A at z = 0, B at z = L) or, for ``L=None``, of B alone at z = 0.
 

@@ -33,16 +33,13 @@ from scipy.sparse.linalg import splu
 from skfem import Basis, BilinearForm, ElementTriP1, ElementTriP2, ElementVector, LinearForm, MeshTri2
 from skfem.helpers import ddot
 
+from ._checks import ConvergenceError
+from ._mesh import boundary_nodes
+
 # Quadrature degree: the stress power of a P2 displacement is of degree ~6 on straight elements.
 INTORDER = 6
-
-
-class NewtonError(RuntimeError):
-    """A Newton solve that did not converge; ``residual`` is its last residual norm (inf-norm)."""
-
-    def __init__(self, message: str, residual: float):
-        super().__init__(f"{message} (residual {residual:.3e})")
-        self.residual = residual
+# Newton steps below this (inf-norm, in R0 and solid stress units) are round-off.
+_ROUND_OFF_STEP = 1e-14
 
 
 def _cof(M):
@@ -108,12 +105,11 @@ class Solid:
     def __init__(self, mesh: MeshTri2):
         self.displacement = Basis(mesh, ElementVector(ElementTriP2()), intorder=INTORDER)
         self.pressure = self.displacement.with_element(ElementTriP1())
-        scalar = self.displacement.with_element(ElementTriP2())
-        self.surface_nodes = np.unique(scalar.get_dofs("surface").all())
+        self.surface_nodes = boundary_nodes(mesh, "surface")
         self.n_u, self.n_q = self.displacement.N, self.pressure.N
         self.gauge = _axial_volume.assemble(self.displacement)  # int eta_Z dV for each dof
         self.volume = float(self.gauge.sum())  # the discrete reference volume per radian (exact: 2/3)
-        axis_r = 2 * np.unique(scalar.get_dofs("axis").all())
+        axis_r = 2 * boundary_nodes(mesh, "axis")
         self.free = np.setdiff1d(np.arange(self.n_u + self.n_q + 1), axis_r)
 
     @property
@@ -124,15 +120,13 @@ class Solid:
         """The stress-free reference state (u = 0, p = 0, i.e. q = 1)."""
         return SolidState(np.zeros(self.n_u), np.ones(self.n_q), 0.0, 0.0, 0)
 
-    def _residual_and_tangent(self, u, q, multiplier, load, need_tangent: bool):
+    def _residual_and_tangent(self, u, q, multiplier, load):
         fields = {"u": self.displacement.interpolate(u), "q": self.pressure.interpolate(q)}
         residual = np.concatenate([
             _stress_power.assemble(self.displacement, **fields) + multiplier * self.gauge - load,
             -_volume_change.assemble(self.pressure, **fields),
             [self.gauge @ u],
         ])
-        if not need_tangent:
-            return residual, None
         K = _stiffness.assemble(self.displacement, **fields)
         C = _pressure_coupling.assemble(self.displacement, self.pressure, **fields)
         g = sp.csr_matrix(self.gauge[:, None])
@@ -144,7 +138,7 @@ class Solid:
         """Newton for the body force ``body_force`` (axial, per reference volume) and nodal forces
         ``surface_loads`` (shape ``(2, m)``: r and z per radian at ``surface_nodes``), from ``start``
         (default: the rest state). Converged when the residual is below ``rtol`` times the load, or the
-        step is at round-off; otherwise ``NewtonError``."""
+        step is at round-off; otherwise ``ConvergenceError``."""
         load = body_force * self.gauge
         load[2 * self.surface_nodes] += surface_loads[0]
         load[2 * self.surface_nodes + 1] += surface_loads[1]
@@ -152,20 +146,16 @@ class Solid:
         x = np.concatenate([state.u, state.q, [state.multiplier]])
         scale = np.abs(load).max()
         free = self.free
-        for iteration in range(max_iterations + 1):
-            residual, tangent = self._residual_and_tangent(x[:self.n_u], x[self.n_u:-1], x[-1], load,
-                                                           need_tangent=True)
+        steps, step_size = 0, np.inf
+        while True:
+            residual, tangent = self._residual_and_tangent(x[:self.n_u], x[self.n_u:-1], x[-1], load)
             norm = float(np.abs(residual[free]).max())
-            if norm <= rtol * scale:
-                break
-            if iteration == max_iterations:
-                raise NewtonError(f"solid Newton did not converge in {max_iterations} steps", norm)
+            # A step at round-off of the O(1) unknowns also ends Newton: the residual's floor (round-off
+            # of O(1) internal forces) can lie above rtol times a tiny load.
+            if norm <= rtol * scale or step_size < _ROUND_OFF_STEP:
+                return SolidState(x[:self.n_u].copy(), x[self.n_u:-1].copy(), float(x[-1]), norm, steps)
+            if steps == max_iterations:
+                raise ConvergenceError(f"solid Newton did not converge in {max_iterations} steps", norm)
             step = splu(tangent[free][:, free]).solve(-residual[free])
             x[free] += step
-            # A step at round-off of the unit-size unknowns ends Newton even when the residual floor
-            # (round-off of O(1) internal forces) lies above rtol times a tiny load.
-            if np.abs(step).max() < 1e-14:
-                residual, _ = self._residual_and_tangent(x[:self.n_u], x[self.n_u:-1], x[-1], load, False)
-                norm = float(np.abs(residual[free]).max())
-                break
-        return SolidState(x[:self.n_u].copy(), x[self.n_u:-1].copy(), float(x[-1]), norm, iteration)
+            steps, step_size = steps + 1, float(np.abs(step).max())
