@@ -141,7 +141,7 @@ class PairModel:
             displacement[component, free] = lu.solve(-(coupling @ on_surface[component]))
         return replace(fluid, doflocs=fluid.doflocs + displacement)
 
-    def solve(self, eps, f, *, tol: float = 1e-10, max_iterations: int = 40) -> PairSolution:
+    def solve(self, eps, f, *, tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
         """The coupled solution for ``eps`` (viscous over elastic stress) and force amplitude ``f``
         (``f_A = f``, ``f_B = -f``). Converged when the relative fixed-point increment is below ``tol``
         (or at round-off); otherwise ``ConvergenceError``."""
@@ -183,7 +183,7 @@ class PairModel:
 
 
 def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1,
-               tol: float = 1e-10, max_iterations: int = 40) -> PairSolution:
+               tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
     """Rigid A at z = 0 and elastic B with its centroid at z = L, forces ``f_A = f``, ``f_B = -f``: see
     ``PairModel`` for the discretisation and ``PairModel.solve`` for the iteration."""
     if L is None:
@@ -193,7 +193,7 @@ def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None
 
 
 def solve_single(eps, f_B, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1,
-                 tol: float = 1e-10, max_iterations: int = 40) -> PairSolution:
+                 tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
     """B alone under the force ``f_B`` (``U_A``, ``U_mid`` are ``None``; ``U_B`` its velocity). The outer
     circle slows a translating body by ``9/(4 r_out)`` relative: compare differences on one mesh."""
     model = PairModel(None, resolution=resolution, r_out=r_out, growth=growth)
