@@ -61,6 +61,15 @@ class OddFit:
     residual: float
     seconds: float
 
+    @classmethod
+    def fit(cls, L, s, values, terms: int, seconds: float = 0.0) -> OddFit:
+        """The least-squares fit of data ``values = Uhat_odd(s)`` by ``terms`` odd powers of s."""
+        s, values = np.asarray(s, dtype=np.float64), np.asarray(values, dtype=np.float64)
+        design = s[:, None] ** (2 * np.arange(terms) + 1)
+        coefficients = np.linalg.lstsq(design, values, rcond=None)[0]
+        return cls(L=L, coefficients=coefficients, s=s, values=values,
+                   residual=float(np.abs(design @ coefficients - values).max()), seconds=seconds)
+
     def mean_velocity(self, eps) -> float:
         """Cycle mean for ``f = sin(phi)``: ``sum_k c_(2k+1) eps^(2k+1) <sin^(2k+2)>``,
         ``<sin^(2n)> = binom(2n, n) / 4^n``."""
@@ -115,9 +124,5 @@ def fit_odd_part(L, s, *, terms: int = 2, model: PairModel | None = None, tol: f
         raise ValueError(f"s must be >= {terms} finite positive values, got {s!r}")
     model = _model(L, model, options)
     start = time.perf_counter()
-    values = np.array([even_part(s_k, L, 1.0, model=model, tol=tol).value for s_k in s])
-    design = s[:, None] ** (2 * np.arange(terms) + 1)
-    coefficients = np.linalg.lstsq(design, values, rcond=None)[0]
-    return OddFit(L=model.L, coefficients=coefficients, s=s, values=values,
-                  residual=float(np.abs(design @ coefficients - values).max()),
-                  seconds=time.perf_counter() - start)
+    values = [even_part(s_k, L, 1.0, model=model, tol=tol).value for s_k in s]
+    return OddFit.fit(model.L, s, values, terms, seconds=time.perf_counter() - start)

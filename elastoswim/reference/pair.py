@@ -47,14 +47,19 @@ def _laplace(u, v, w):
 
 @dataclass(frozen=True)
 class Residuals:
-    """``fixed_point``: relative fixed-point increment ``|G(d) - d| / |G(d)|`` (inf-norms, d: B's surface
-    displacement) at each iteration; ``newton``: the last solid Newton residual (inf-norm of all its
-    equations); ``gauge``: the centroid gauge's multiplier (the solid's net load, round-off when the
-    forces balance)."""
+    """``fixed_point``: the increment ``|G(d) - d|`` (inf-norm, R0; d: B's surface displacement) at each
+    iteration, converged once below ``tol |G(d)| + 1e-14``; ``displacement``: the final ``|d|`` (R0);
+    ``newton``: the last solid Newton residual (inf-norm of all its equations); ``gauge``: the centroid
+    gauge's multiplier (the solid's net load: round-off when the forces balance)."""
 
     fixed_point: tuple[float, ...]
+    displacement: float
     newton: float
     gauge: float
+
+    def converged(self, tol: float) -> bool:
+        """Whether the last increment meets the fixed point's criterion for ``tol``."""
+        return self.fixed_point[-1] <= tol * self.displacement + _ROUND_OFF
 
 
 @dataclass(frozen=True)
@@ -143,8 +148,8 @@ class PairModel:
 
     def solve(self, eps, f, *, tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
         """The coupled solution for ``eps`` (viscous over elastic stress) and force amplitude ``f``
-        (``f_A = f``, ``f_B = -f``). Converged when the relative fixed-point increment is below ``tol``
-        (or at round-off); otherwise ``ConvergenceError``."""
+        (``f_A = f``, ``f_B = -f``). Converged when the fixed-point increment is below ``tol`` relative to
+        B's surface displacement (or at round-off, 1e-14 R0); otherwise ``ConvergenceError``."""
         eps, f = check_eps(eps), finite("f", f)
         start = time.perf_counter()
         f_B = -f
@@ -163,14 +168,13 @@ class PairModel:
             loads[:, self._to_solid] = eps * np.tensordot(U, flow.loads, axes=1)
             state = solid.solve(body_force, loads, state)
             new_surface = np.stack([state.u[2 * nodes], state.u[2 * nodes + 1]])
-            increment = float(np.abs(new_surface - surface).max())
+            history.append(float(np.abs(new_surface - surface).max()))
             size = float(np.abs(new_surface).max())
-            history.append(increment / size if size > 0 else 0.0)
-            if history[-1] <= tol or increment < _ROUND_OFF:
+            if history[-1] <= tol * size + _ROUND_OFF:
                 break
             if len(history) == max_iterations:
-                raise ConvergenceError(f"fixed point did not converge in {max_iterations} iterations",
-                                       history[-1])
+                raise ConvergenceError(f"fixed point did not converge in {max_iterations} iterations "
+                                       f"(|d| = {size:.3e} R0)", history[-1])
             surface = accelerate(surface.ravel(), new_surface.ravel()).reshape(surface.shape)
         shape = surface_shape(self.meshes.solid, state.u)
         U_A, U_B = (None, float(U[0])) if self.L is None else (float(U[0]), float(U[1]))
@@ -178,7 +182,7 @@ class PairModel:
             eps=eps, L=self.L, f=f, U_A=U_A, U_B=U_B, U_mid=None if U_A is None else 0.5 * (U_A + U_B),
             shape=shape.coefficients, centroid=shape.centroid - self.meshes.z_B,
             volume_change=shape.volume / (2.0 * np.pi * solid.volume) - 1.0,
-            residuals=Residuals(tuple(history), state.residual, state.multiplier),
+            residuals=Residuals(tuple(history), size, state.residual, state.multiplier),
             dofs=(flow.dofs, solid.dofs), seconds=time.perf_counter() - start, iterations=len(history))
 
 
@@ -188,6 +192,7 @@ def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None
     ``PairModel`` for the discretisation and ``PairModel.solve`` for the iteration."""
     if L is None:
         raise ValueError("solve_pair needs a separation L > 2; use solve_single for B alone")
+    eps, f = check_eps(eps), finite("f", f)  # before meshing
     model = PairModel(L, resolution=resolution, r_out=r_out, growth=growth)
     return model.solve(eps, f, tol=tol, max_iterations=max_iterations)
 
@@ -196,5 +201,6 @@ def solve_single(eps, f_B, *, resolution: float = 0.1, r_out: float | None = Non
                  tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
     """B alone under the force ``f_B`` (``U_A``, ``U_mid`` are ``None``; ``U_B`` its velocity). The outer
     circle slows a translating body by ``9/(4 r_out)`` relative: compare differences on one mesh."""
+    eps, f_B = check_eps(eps), finite("f_B", f_B)  # before meshing
     model = PairModel(None, resolution=resolution, r_out=r_out, growth=growth)
-    return model.solve(eps, -finite("f_B", f_B), tol=tol, max_iterations=max_iterations)
+    return model.solve(eps, -f_B, tol=tol, max_iterations=max_iterations)
