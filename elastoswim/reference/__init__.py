@@ -10,10 +10,12 @@ Needs the ``reference`` extra (scikit-fem, gmsh, scipy); imports no JAX.
 from ._checks import ConvergenceError as ConvergenceError
 from .cycle import EvenPart as EvenPart
 from .cycle import MeanVelocity as MeanVelocity
+from .cycle import MeanVelocityTable as MeanVelocityTable
 from .cycle import OddFit as OddFit
 from .cycle import even_part as even_part
 from .cycle import fit_odd_part as fit_odd_part
 from .cycle import mean_velocity as mean_velocity
+from .cycle import mean_velocity_table as mean_velocity_table
 from .pair import PairModel as PairModel
 from .pair import PairSolution as PairSolution
 from .pair import Residuals as Residuals

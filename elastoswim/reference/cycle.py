@@ -78,6 +78,18 @@ class OddFit:
                          for k, c in enumerate(self.coefficients)))
 
 
+@dataclass(frozen=True)
+class MeanVelocityTable:
+    """Cycle means ``values[i, j]`` at ``L[i]``, ``eps[j]`` (U_ch) from one odd-part fit per L (``fits``),
+    each fit's largest misfit as the error scale, wall ``seconds`` in all."""
+
+    eps: np.ndarray
+    L: np.ndarray
+    values: np.ndarray
+    fits: tuple[OddFit, ...]
+    seconds: float
+
+
 def _model(L, model: PairModel | None, options: dict) -> PairModel:
     if model is not None:
         if model.L != L:
@@ -126,3 +138,16 @@ def fit_odd_part(L, s, *, terms: int = 2, model: PairModel | None = None, tol: f
     start = time.perf_counter()
     values = [even_part(s_k, L, 1.0, model=model, tol=tol).value for s_k in s]
     return OddFit.fit(model.L, s, values, terms, seconds=time.perf_counter() - start)
+
+
+def mean_velocity_table(eps, L, *, s=None, terms: int = 3, tol: float = 1e-8, **options) -> MeanVelocityTable:
+    """Cycle means for ``f = sin(phi)`` over the grid ``L x eps``: per L one base mesh (``options``) and one
+    odd-part fit over ``s`` (default: 5 values evenly up to ``max(eps)``), every eps from the same curve
+    (exact scaling), so the cost is ``2 len(s)`` coupled solves per L, whatever the number of eps."""
+    eps = np.array([check_eps(e) for e in np.atleast_1d(eps)])
+    L = np.atleast_1d(np.asarray(L, dtype=np.float64))
+    s = np.linspace(0.2, 1.0, 5) * eps.max() if s is None else np.asarray(s, dtype=np.float64)
+    start = time.perf_counter()
+    fits = tuple(fit_odd_part(L_i, s, terms=terms, tol=tol, **options) for L_i in L)
+    values = np.array([[fit.mean_velocity(e) for e in eps] for fit in fits])
+    return MeanVelocityTable(eps=eps, L=L, values=values, fits=fits, seconds=time.perf_counter() - start)
