@@ -116,7 +116,8 @@ class PairModel:
         solid_points = self.meshes.solid.doflocs[:, self.solid.surface_nodes]
         gap = np.linalg.norm(fluid.doflocs[:, self._surface, None] - solid_points[:, None, :], axis=0)
         self._to_solid = np.argmin(gap, axis=1)  # fluid surface node k is solid surface node _to_solid[k]
-        assert np.max(gap.min(axis=1)) < 1e-12 and np.unique(self._to_solid).size == self._surface.size
+        if np.max(gap.min(axis=1)) > 1e-12 or np.unique(self._to_solid).size != self._surface.size:
+            raise RuntimeError("the fluid and solid meshes do not share B's surface nodes")
         self._extension = self._factorise_extension()
         self.stokes = Stokes(fluid, self.bodies)
 
@@ -149,7 +150,9 @@ class PairModel:
     def solve(self, eps, f, *, tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
         """The coupled solution for ``eps`` (viscous over elastic stress) and force amplitude ``f``
         (``f_A = f``, ``f_B = -f``). Converged when the fixed-point increment is below ``tol`` relative to
-        B's surface displacement (or at round-off, 1e-14 R0); otherwise ``ConvergenceError``."""
+        B's surface displacement (or at round-off, 1e-14 R0); otherwise ``ConvergenceError``. The
+        iteration contracts like ~2.3 eps |f| per step (Anderson: ~8 iterations at eps f = 0.1, ~20 at 0.2);
+        beyond eps |f| ~ 0.3 it slows and may not converge."""
         eps, f = check_eps(eps), finite("f", f)
         start = time.perf_counter()
         f_B = -f
@@ -183,7 +186,7 @@ class PairModel:
             shape=shape.coefficients, centroid=shape.centroid - self.meshes.z_B,
             volume_change=shape.volume / (2.0 * np.pi * solid.volume) - 1.0,
             residuals=Residuals(tuple(history), size, state.residual, state.multiplier),
-            dofs=(flow.dofs, solid.dofs), seconds=time.perf_counter() - start, iterations=len(history))
+            dofs=(int(flow.dofs), int(solid.dofs)), seconds=time.perf_counter() - start, iterations=len(history))
 
 
 def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1,
