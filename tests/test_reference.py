@@ -1,7 +1,8 @@
 """The finite-element reference (elastoswim.reference) against exact and asymptotic results.
 
-Coarse meshes throughout; the whole file takes about a minute on 2 cores. Tests marked ``slow`` (the
-P3 shape on a finer mesh, the far-field fit over three separations) run only with ELASTOSWIM_SLOW=1.
+Coarse meshes throughout; the whole file takes about a minute on 2 cores. The two ``slow`` tests (the
+P3 shape on a finer mesh, ~3 min; the far-field fit over three separations, ~2 min) run only with
+ELASTOSWIM_SLOW=1.
 """
 
 import math
@@ -99,6 +100,8 @@ def test_b_deformed_by_a_flow_far_field(far_pair):
     for solution in (result.plus, result.minus):
         assert_converged(solution, 1e-8)
     odd = 0.5 * (result.plus.shape[2] - result.minus.shape[2])
+    # Measured 1.0075 at L = 10: +0.5 % from the next power of 1/L (O(L^-3) relative: see the slow fit
+    # over L), +0.13 % from the s^3 term, the rest the coarse mesh.
     assert abs(odd / (s * delta_2(L)) - 1) < 1e-2, (odd, s * delta_2(L))
 
 
@@ -146,7 +149,9 @@ def test_unconverged_fixed_point_raises_with_its_residual():
     model = PairModel(None, resolution=0.4, r_out=50.0)
     with pytest.raises(ConvergenceError) as error:
         model.solve(0.2, -1.0, max_iterations=2)
-    assert error.value.residual > 1e-8 * 0.1 and "residual" in str(error.value)
+    # The error carries the last increment (R0): after two iterations at eps f = 0.2, ~1e-3, far above the
+    # default tolerance 1e-8 |d|.
+    assert error.value.residual > 1e-8 and "residual" in str(error.value)
 
 
 def test_newton_tangent_is_the_derivative_of_the_residual(rng):
@@ -200,11 +205,18 @@ def test_single_sphere_third_order_shape():
 
 @slow
 def test_b_deformed_by_a_flow_fitted_over_separations():
-    Ls = np.array([10.0, 15.0, 20.0])
-    ratios = []
+    # Per L, the linear response lim_{s -> 0} a_2,odd / s (two s, even in s beyond), then over L the
+    # far-field form L^2 lim = c0 + c2/L^2 + c3/L^3: c0 = -15/4 (measured at resolution 0.1: -3.7510;
+    # c2 = 6.1 against 105/19 = 5.53, c3 = -23: three separations pin c2 only loosely).
+    Ls, s = np.array([10.0, 15.0, 20.0]), np.array([0.025, 0.05])
+    limits = []
     for L in Ls:
-        result = even_part(0.05, L, 1.0, resolution=COARSE)
-        ratios.append(0.5 * (result.plus.shape[2] - result.minus.shape[2]) / 0.05 * L**2)
-    # a_2 odd / s L^2 = -(15/4) + (105/19)/L^2 + O(L^-3): fit the first two.
-    c = np.polyfit(1 / Ls**2, ratios, 1)
-    assert abs(c[1] / (-15 / 4) - 1) < 5e-3, c
+        model = PairModel(L, resolution=0.1)
+        odd = []
+        for s_k in s:
+            result = even_part(s_k, L, 1.0, model=model)
+            odd.append(0.5 * (result.plus.shape[2] - result.minus.shape[2]) / s_k)
+        limits.append(np.polyfit(s**2, odd, 1)[1] * L**2)
+    c0, c2, _ = np.linalg.lstsq(Ls[:, None] ** -np.array([0.0, 2.0, 3.0]), limits, rcond=None)[0]
+    assert abs(c0 / float(constants.AMBIENT_SHAPE2[-2]) - 1) < 1e-3, (c0, c2, limits)
+    assert abs(c2 / float(constants.AMBIENT_SHAPE2[-4]) - 1) < 0.25, (c0, c2, limits)
