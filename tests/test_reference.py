@@ -157,7 +157,8 @@ def test_unconverged_fixed_point_raises_with_its_residual():
 def test_newton_tangent_is_the_derivative_of_the_residual(rng):
     model = PairModel(None, resolution=0.4, r_out=50.0)
     solid = model.solid
-    x = np.concatenate([1e-2 * rng.standard_normal(solid.n_u), 1 + 1e-2 * rng.standard_normal(solid.n_q), [0.3]])
+    x = np.concatenate([1e-2 * rng.standard_normal(solid.n_u), 1 + 1e-2 * rng.standard_normal(solid.n_q),
+                        [0.3]])
     direction = np.zeros_like(x)
     direction[solid.free] = rng.standard_normal(solid.free.size)
     load = np.zeros(solid.n_u)

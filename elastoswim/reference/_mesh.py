@@ -96,7 +96,8 @@ def build(L: float | None, resolution: float, r_out: float, growth: float = 1.1)
     z_B = 0.0 if L is None else float(L)
     z_mid = 0.0 if L is None else 0.5 * z_B
     if gmsh.isInitialized():
-        raise RuntimeError("gmsh is initialised elsewhere in this process; reference meshing owns its session")
+        raise RuntimeError("gmsh is initialised elsewhere in this process; reference meshing needs its own "
+                           "session")
     gmsh.initialize(interruptible=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)

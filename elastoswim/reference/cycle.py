@@ -112,7 +112,8 @@ def mean_velocity(eps, L, *, points: int = 2, model: PairModel | None = None, to
     """Cycle mean of ``U_mid`` for ``f = sin(phi)`` at fixed L: trapezoidal rule in the phase with
     ``points`` nodes in (0, pi/2] (``2 points`` solves), error estimate from the ``points/2`` rule."""
     if isinstance(points, bool) or not isinstance(points, int) or points < 2 or points % 2:
-        raise ValueError(f"points must be an even int >= 2 (the estimate uses every other node), got {points!r}")
+        raise ValueError(f"points must be an even int >= 2 (the estimate uses every other node), "
+                         f"got {points!r}")
     eps = check_eps(eps)
     model = _model(L, model, options)
     start = time.perf_counter()

@@ -39,7 +39,8 @@ def _viscous(v, w, x):
     r = x.x[0]
     dv, dw = v.grad, w.grad
     # 2 D(v):D(w) r, written out: sym_grad/ddot build temporaries and cost twice as much.
-    meridian = 2.0 * (dv[0][0] * dw[0][0] + dv[1][1] * dw[1][1]) + (dv[0][1] + dv[1][0]) * (dw[0][1] + dw[1][0])
+    meridian = (2.0 * (dv[0][0] * dw[0][0] + dv[1][1] * dw[1][1])
+                + (dv[0][1] + dv[1][0]) * (dw[0][1] + dw[1][0]))
     return meridian * r + 2.0 * v[0] * w[0] / r
 
 
@@ -135,7 +136,8 @@ class Stokes:
             system = K[self.free][:, self.free]
             for j in range(len(self.bodies)):
                 # The last solution (a nearby mesh: the previous fixed-point iterate) is the best start.
-                solution[self.free, j], count = _gmres(system, rhs[:, j], self._lu, self.rtol, self._last[:, j])
+                solution[self.free, j], count = _gmres(system, rhs[:, j], self._lu, self.rtol,
+                                                       self._last[:, j])
                 steps += count
             if steps > self.refactor_after * len(self.bodies):
                 self._lu = splu(system.tocsc())

@@ -186,7 +186,8 @@ class PairModel:
             shape=shape.coefficients, centroid=shape.centroid - self.meshes.z_B,
             volume_change=shape.volume / (2.0 * np.pi * solid.volume) - 1.0,
             residuals=Residuals(tuple(history), size, state.residual, state.multiplier),
-            dofs=(int(flow.dofs), int(solid.dofs)), seconds=time.perf_counter() - start, iterations=len(history))
+            dofs=(int(flow.dofs), int(solid.dofs)), seconds=time.perf_counter() - start,
+            iterations=len(history))
 
 
 def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1,
