@@ -55,16 +55,13 @@ class Flow:
 
     ``resistance[i, j]``: axial hydrodynamic force on body i is ``-resistance[i, j] U_j`` (full 3-D force,
     fluid units; ``6 pi`` for one sphere in unbounded fluid). ``loads[j]``: force of the fluid on B per
-    radian at B's surface nodes ``surface_nodes`` (node indices), shape ``(n, 2, m)`` (r, z components)
-    per unit velocity of body j. ``dofs``: velocity and pressure unknowns; ``krylov_steps``: GMRES
-    iterations (0: the direct solve on the base mesh)."""
+    radian at B's surface nodes (``Stokes.body_nodes["B"]``), shape ``(n, 2, m)`` (r, z components) per
+    unit velocity of body j. ``dofs``: velocity and pressure unknowns."""
 
     bodies: tuple[str, ...]
     resistance: np.ndarray
     loads: np.ndarray
-    surface_nodes: np.ndarray
     dofs: int
-    krylov_steps: int
 
     def velocities(self, forces) -> np.ndarray:
         """Body velocities (shape ``(n,)``) under applied axial forces ``forces`` (full, fluid units)."""
@@ -81,8 +78,8 @@ def _assemble(mesh: MeshTri2) -> sp.csr_matrix:
 
 def _gmres(system, rhs: np.ndarray, lu, rtol: float, start: np.ndarray) -> tuple[np.ndarray, int]:
     """``system^-1 rhs`` by GMRES from ``start``, preconditioned with the LU factors ``lu`` of a nearby
-    matrix, and the number of Krylov steps; ``ConvergenceError`` if it stalls above ``rtol`` (relative
-    residual)."""
+    matrix, and the number of Krylov steps (they decide when to refactorise); ``ConvergenceError`` if it
+    stalls above ``rtol`` (relative residual)."""
     steps = [0]
 
     def count(_):
@@ -149,5 +146,4 @@ class Stokes:
         # The fluid pushes on B with -R (R is sigma n with n out of the fluid, i.e. into B). Vector dof of
         # component c at node i: 2 i + c (skfem's ElementVector interleaves the components).
         loads = -np.stack([reaction[2 * surface].T, reaction[2 * surface + 1].T], axis=1)
-        return Flow(bodies=self.bodies, resistance=resistance, loads=loads, surface_nodes=surface,
-                    dofs=self.n, krylov_steps=steps)
+        return Flow(bodies=self.bodies, resistance=resistance, loads=loads, dofs=self.n)

@@ -8,7 +8,7 @@ resistance matrix and the nodal forces on B, force balance gives ``U``; the soli
 under ``eps`` times those forces and the body force. The fluid mesh follows B's surface through a
 harmonic extension of its displacement (A and the outer circle fixed, the axis a sliding boundary), and
 the map "surface displacement -> new surface displacement" is iterated to a fixed point with Anderson
-acceleration (it contracts like eps f).
+acceleration (it contracts like ~2.3 eps |f| per iteration).
 """
 
 from __future__ import annotations
@@ -28,13 +28,15 @@ from .fluid import Stokes
 from .shape import surface_shape
 from .solid import Solid
 
-# Body force on B per reference volume, over eps f_B (solid units): the package's force scaling.
+# Body force on B per reference volume, over eps f_B (solid units): constants.BODY_FORCE = 9/2, not
+# imported because elastoswim.constants pulls in JAX (through _poly).
 BODY_FORCE = 4.5
-# Outer radius over L for the pair, and for B alone: the truncation error of the velocities falls like
-# (L / r_out)^3 for the force-free pair; B alone (a Stokeslet) is measured against its rigid value.
+# Outer radius over L for the pair, and for B alone: the truncation error of the force-free pair's
+# velocities falls like r_out^-3; B alone (a Stokeslet, 9/(4 r_out) slower) is compared on one mesh.
 R_OUT_PER_L = 100.0
 R_OUT_SINGLE = 1000.0
-# Anderson memory: the map's slow modes are few (mostly B's P2 shape and the solid pressure).
+# Anderson memory: 20 or 60 converged no faster (measured); the map's spectrum is a broad disk of radius
+# ~2.3 eps |f| (surface modes down to the grid scale), not a few slow modes.
 ANDERSON_MEMORY = 5
 # Fixed-point increments below this (inf-norm, R0) are round-off of the O(1) solid unknowns.
 _ROUND_OFF = 1e-14
@@ -111,7 +113,8 @@ class PairModel:
         self.bodies = ("B",) if self.L is None else ("A", "B")
         self.solid = Solid(self.meshes.solid)
         fluid = self.meshes.fluid
-        self._surface = _mesh.boundary_nodes(fluid, "B")
+        self.stokes = Stokes(fluid, self.bodies)
+        self._surface = self.stokes.body_nodes["B"]
         # B's nodes are shared by both meshes (one gmsh model): match them by position.
         solid_points = self.meshes.solid.doflocs[:, self.solid.surface_nodes]
         gap = np.linalg.norm(fluid.doflocs[:, self._surface, None] - solid_points[:, None, :], axis=0)
@@ -119,7 +122,6 @@ class PairModel:
         if np.max(gap.min(axis=1)) > 1e-12 or np.unique(self._to_solid).size != self._surface.size:
             raise RuntimeError("the fluid and solid meshes do not share B's surface nodes")
         self._extension = self._factorise_extension()
-        self.stokes = Stokes(fluid, self.bodies)
 
     def _factorise_extension(self):
         """LU factors of the Laplacian on the base fluid mesh for each displacement component: r is held

@@ -121,6 +121,8 @@ class Solid:
         return SolidState(np.zeros(self.n_u), np.ones(self.n_q), 0.0, 0.0, 0)
 
     def _residual_and_tangent(self, u, q, multiplier, load):
+        """Residual of (momentum, incompressibility, gauge) at the state and load given, and its exact
+        tangent (sparse, symmetric; unknowns u, q, multiplier)."""
         fields = {"u": self.displacement.interpolate(u), "q": self.pressure.interpolate(q)}
         residual = np.concatenate([
             _stress_power.assemble(self.displacement, **fields) + multiplier * self.gauge - load,
