@@ -54,7 +54,7 @@ def far_pair():
 
 @pytest.mark.parametrize("L", [2.5, 3.0, 4.0, 6.0])
 def test_rigid_pair_matches_the_exact_approach_mobility(L):
-    # Measured at resolution 0.1: relative errors 7e-5 (L = 2.5), 3e-5 (3), 2e-5 (4), 3e-5 (6).
+    # Measured at resolution 0.1: relative errors 7e-5 (L = 2.5), 3e-5 (3), 2e-5 (4), 2e-5 (6).
     solution = PairModel(L, resolution=0.1).solve(0.0, 1.0)
     exact = float(two_sphere.approach_mobility(L))
     assert abs(solution.U_A / exact - 1) < 1e-4, (L, solution.U_A, exact)
@@ -82,12 +82,14 @@ def test_single_sphere_second_order_coefficients():
     solutions = [model.solve(s_k, -1.0) for s_k in s]
     for solution in solutions:
         assert_converged(solution, 1e-8)
+        # Measured: centroid 3e-8, 5e-8 (the gauge holds to discretisation error); volume change 2e-15.
         assert abs(solution.centroid) < 1e-7 and abs(solution.volume_change) < 1e-10
     # Even in s: (value/s^2) = c2 + c4 s^2 through the two points.
     design = np.stack([np.ones_like(s), s**2], axis=1)
     # U differs from the rigid one on the same mesh: the outer circle's 9/(4 r_out) slowing cancels.
     c_U = np.linalg.solve(design, np.array([x.U_B - rigid for x in solutions]) / s**2)[0]
     c_shape = np.linalg.solve(design, np.array([x.shape[2] for x in solutions]) / s**2)[0]
+    # Measured: 4.6e-4 and 2.1e-4 relative at this resolution (8.7e-6, 2.3e-6 at 0.05: docs/reference.md).
     assert abs(c_U / U_2 - 1) < 1e-3, (c_U, U_2)
     assert abs(c_shape / SHAPE_2 - 1) < 1e-3, (c_shape, SHAPE_2)
 
@@ -107,7 +109,7 @@ def test_b_deformed_by_a_flow_far_field(far_pair):
 
 def test_even_part_vanishes_at_eps_zero(far_pair):
     result = even_part(0.0, 10.0, 0.7, model=far_pair)
-    # The base mesh is not mirror symmetric, so U_mid itself is a discretisation error ~1e-7 f ...
+    # The base mesh is not mirror symmetric, so U_mid itself is a discretisation error (3e-6 here) ...
     assert 0 < abs(result.plus.U_mid) < 1e-5
     # ... which is odd in f and cancels exactly.
     assert abs(result.value) <= 1e-16 * abs(result.plus.U_A)
@@ -188,15 +190,17 @@ def test_shape_of_an_affine_deformation():
     a, c = 1 - b / 2, 1 + b
     rho = 1 / np.sqrt((1 - mu**2) / a**2 + mu**2 / c**2)
     exact = [(n + 0.5) * np.sum(w * rho * np.polynomial.legendre.legval(mu, np.eye(5)[n])) for n in range(5)]
-    # P2 geometry: the quadratic edges carry an O(h^3) radial error, 2e-5 at h = 0.2.
-    assert np.abs(shape.coefficients - exact).max() < 5e-5, (shape.coefficients, exact)
+    # P2 geometry: the quadratic edges miss the spheroid by O(h^3); measured 1.5e-6 (coefficients) and
+    # -4.6e-6 (volume) at h = 0.2.
+    assert np.abs(shape.coefficients - exact).max() < 5e-6, (shape.coefficients, exact)
     assert abs(shape.volume / (4 * np.pi / 3 * a * a * c) - 1) < 1e-5
     assert abs(shape.centroid) < 1e-12
 
 
 @slow
 def test_single_sphere_third_order_shape():
-    # a_3 = -(1213/50160) s^3 + O(s^5); fitted with a linear term (a discretisation artefact, ~h^3.7 s).
+    # a_3 = -(1213/50160) s^3 + O(s^5); fitted with a linear term, a discretisation artefact (physically
+    # B's O(eps) shape is a sphere): 6e-6 s at this resolution. Measured c3 = -0.02408 (-0.4 %).
     model = PairModel(None, resolution=0.1)
     s = np.array([0.05, 0.1, 0.15, 0.2])
     odd = np.array([0.5 * (model.solve(x, -1.0).shape[3] - model.solve(x, 1.0).shape[3]) for x in s])
