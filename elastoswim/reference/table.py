@@ -19,9 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ._checks import ConvergenceError
 from .pair import PairModel, default_r_out
 
-SEPARATIONS = (2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0, 20.0)
+SEPARATIONS = (20.0, 14.0, 10.0, 8.0, 6.0, 5.0, 4.0, 3.0, 2.5)  # far first: they converge fastest
 # Loads s = eps |f|: up to 0.28, where the fixed point still converges in ~25 iterations (it contracts
 # like 2.3 s); the swimming table's eps = 0.3 is the fit's slight extrapolation, said so where used.
 LOADS = (0.04, 0.08, 0.12, 0.16, 0.2, 0.24, 0.28)
@@ -38,19 +39,33 @@ def _record(solution) -> dict:
 
 
 def _solves(model: PairModel, loads) -> dict:
-    """``{"0": rigid, "s": {"+": ..., "-": ...}}``: solves at eps = s, f = +-1 (eps = 0: the rigid pair)."""
+    """``{"0": rigid, "s": {"+": ..., "-": ...}}``: solves at eps = s, f = +-1 (eps = 0: the rigid pair), in
+    increasing s until one does not converge (near contact the fixed point contracts more slowly: at
+    L = 2.5 it fails from s ~ 0.2); that load is recorded as ``{"failed": reason}`` and the larger skipped."""
     rigid = model.solve(0.0, 1.0)
     out = {"0": _record(rigid), "dofs": list(rigid.dofs)}
-    for s in loads:
-        out[repr(float(s))] = {"+": _record(model.solve(s, 1.0)), "-": _record(model.solve(s, -1.0))}
+    for s in sorted(loads):
+        try:
+            out[repr(float(s))] = {"+": _record(model.solve(s, 1.0)), "-": _record(model.solve(s, -1.0))}
+        except ConvergenceError as error:
+            out[repr(float(s))] = {"failed": str(error)}
+            break
     return out
 
 
 def build(separations=SEPARATIONS, loads=LOADS, error_loads=ERROR_LOADS, fine=FINE, coarse=COARSE,
-          progress=print) -> dict:
-    """Every solve of the table (module docstring), with the meshes' sizes and the wall time."""
+          progress=print, path: Path | None = None) -> dict:
+    """Every solve of the table (module docstring), with the meshes' sizes and the wall time; written to
+    ``path`` after each separation (a long run that stops keeps what it has done)."""
     start = time.perf_counter()
     entries = []
+
+    def table():
+        return dict(description="elastoswim full-order reference: coupled FEM solves (elastoswim/reference/table.py)",
+                    loads=[float(s) for s in loads], error_loads=[float(s) for s in error_loads],
+                    entries=entries, seconds=time.perf_counter() - start,
+                    machine=f"{platform.machine()}, Python {platform.python_version()}")
+
     for L in separations:
         begin = time.perf_counter()
         model = PairModel(L, resolution=fine)
@@ -65,10 +80,9 @@ def build(separations=SEPARATIONS, loads=LOADS, error_loads=ERROR_LOADS, fine=FI
         entry["seconds"] = time.perf_counter() - begin
         entries.append(entry)
         progress(f"L = {L:g}: {entry['seconds']:.0f} s ({entry['dofs'][0]} fluid + {entry['dofs'][1]} solid dofs)")
-    return dict(description="elastoswim full-order reference: coupled FEM solves (elastoswim/reference/table.py)",
-                loads=[float(s) for s in loads], error_loads=[float(s) for s in error_loads],
-                entries=entries, seconds=time.perf_counter() - start,
-                machine=f"{platform.machine()}, {platform.python_version()}")
+        if path is not None:
+            path.write_text(json.dumps(table(), indent=1))
+    return table()
 
 
 def main(argv=None) -> None:
@@ -77,10 +91,10 @@ def main(argv=None) -> None:
     parser.add_argument("--quick", action="store_true", help="two separations, coarse meshes (a smoke test)")
     args = parser.parse_args(argv)
     if args.quick:
-        table = build(separations=(4.0, 10.0), loads=(0.05, 0.1), error_loads=(0.1,), fine=0.2, coarse=0.4)
+        table = build(separations=(4.0, 10.0), loads=(0.05, 0.1), error_loads=(0.1,), fine=0.2, coarse=0.4,
+                      path=args.out)
     else:
-        table = build()
-    args.out.write_text(json.dumps(table, indent=1))
+        table = build(path=args.out)
     print(f"wrote {args.out} in {table['seconds']:.0f} s")
 
 
