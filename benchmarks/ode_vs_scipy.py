@@ -17,7 +17,7 @@ in one run (medians over batches of repeats; every compiled program warmed first
 
 The SciPy baseline evaluates the same exact velocity polynomials (``swimmer.velocity_monomials``) with
 NumPy, in the same state (midpoint displacement, change of L) and units of the period.
-Targets (issue 5): >= 30x SciPy per solve; sweep <= 1x a single solve per point; (eps, L) gradient
+Targets: >= 30x SciPy per solve; sweep <= 1x a single solve per point; (eps, L) gradient
 <= 3x and 32-coefficient gradient <= 6x the forward solve; compile < 3 s.
 """
 
@@ -39,7 +39,7 @@ import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
 import elastoswim as es  # noqa: E402
-from elastoswim.swimmer import velocity_monomials  # noqa: E402
+from elastoswim.couplings import velocity_monomials  # noqa: E402
 
 EPS, L, NU = 0.1, 10.0, 10.0
 RTOLS = (1e-6, 1e-8, 1e-10, 1e-12)

@@ -1,4 +1,4 @@
-"""Solve the elastic sphere order by order in eps, exactly, with sympy (issue 7).
+"""Solve the elastic sphere order by order in eps, exactly, with sympy.
 
 Run ``make derive`` (or ``python derivation/elastic_sphere.py``). The problem, in material coordinates X
 of the reference unit sphere (solid scaling: stresses over the shear modulus; f = 1, each order
@@ -6,7 +6,7 @@ scales as a power of f):
 
 - incompressible neo-Hookean solid, ``sigma = -p I + F F^T - I``, ``F = I + Grad u``, ``det F = 1``;
 - momentum balance ``Div_X P + b = 0`` with the first Piola stress ``P = sigma cof F = F - (p + 1) F^-T``
-  and ``b = (9/2) eps f e_z`` (NOTES section 1);
+  and ``b = (9/2) eps f e_z`` (docs/physics.md section 1.1);
 - traction continuity per reference area on |X| = 1: ``P N = eps sigma_f(X + u) F^-T N`` (Nanson),
   the fluid stress taken at the deformed point;
 - exterior Stokes flow with no-slip on the deformed surface, ``v(X + u(X)) = U e_z`` on |X| = 1, and no
@@ -40,7 +40,7 @@ XYZ = (x, y, z)
 RADIUS = sp.sqrt(x**2 + y**2 + z**2)
 E_Z = sp.Matrix([0, 0, 1])
 BODY_FORCE = sp.Rational(9, 2)
-# The paper's gauge of the O(eps^3) displacement, u^(3)(0) = -(45/38) f^3 e_z (NOTES section 2).
+# The paper's gauge of the O(eps^3) displacement, u^(3)(0) = -(45/38) f^3 e_z (docs/physics.md section 1.3).
 PAPER_CENTRE_DISPLACEMENT3 = sp.Rational(-45, 38)
 ORDERS = 3
 
@@ -280,7 +280,7 @@ def _paper_perturbed_traction(upper, lower, s2):
 
 def paper_shape(us, order):
     """The paper's geometric relations on r = 1: ``s^(2) = u_r^(2) + (u_theta^(1))^2/2`` and
-    ``s^(3) = u_r^(3) + u_theta^(1) u_theta^(2)`` (without the angle shift, NOTES section 2), in z."""
+    ``s^(3) = u_r^(3) + u_theta^(1) u_theta^(2)`` (without the angle shift, docs/physics.md section 1.2), in z."""
     sine = sp.sqrt(1 - z**2)
 
     def parts(u):
@@ -401,10 +401,10 @@ def compare(orders: int = ORDERS) -> list[str]:
                 problems.append(f"[{balance}] s^({n}) differs from {stored.name}: {shape}")
         if derived["velocity2"] != stored.velocity2:
             problems.append(f"[{balance}] U_2 = {derived['velocity2']} differs from {stored.name}")
-    # The paper's fields with the exact geometry (the angle shift kept) give NOTES' s^(3).
+    # The paper's fields with the exact geometry (the angle shift kept) give the s^(3) of docs/physics.md 1.2.
     exact = derived_constants(orders, "paper")["shape"].get(3)
     if orders >= 3 and exact != constants.SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT:
-        problems.append(f"[paper] exact s^(3) of the paper's fields {exact} differs from NOTES")
+        problems.append(f"[paper] exact s^(3) of the paper's fields {exact} differs from docs/physics.md section 1.2")
     return problems
 
 

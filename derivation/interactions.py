@@ -1,4 +1,4 @@
-"""Coefficients of the complete first-reflection coupling of the swimmer (issue 7), derived exactly.
+"""Coefficients of the complete first-reflection coupling of the swimmer, derived exactly.
 
 Run by ``make derive``. Three single-body problems, each solved with the machinery of
 ``shape_modes`` (exterior Stokes flow) and ``elastic_sphere`` (the solid):

@@ -6,7 +6,7 @@ Elfring), in two variants: ``"paper"`` (as published, printed slips mended) and 
 """
 
 from . import constants as constants
-from . import two_sphere as two_sphere
+from . import rigid_pair as rigid_pair
 from ._validate import DriftWarning as DriftWarning
 from ._validate import ExpansionWarning as ExpansionWarning
 from ._validate import FirstReflectionWarning as FirstReflectionWarning
@@ -45,11 +45,11 @@ from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
 from .sweep import grid_params as grid_params
 from .sweep import sweep as sweep
-from .swimmer import SwimmerConfig as SwimmerConfig
-from .swimmer import SwimmerParams as SwimmerParams
-from .swimmer import Trajectory as Trajectory
-from .swimmer import simulate as simulate
-from .swimmer import sphere_velocities as sphere_velocities
+from .couplings import sphere_velocities as sphere_velocities
+from .dynamics import Trajectory as Trajectory
+from .dynamics import simulate as simulate
+from .params import SwimmerConfig as SwimmerConfig
+from .params import SwimmerParams as SwimmerParams
 
 __version__ = "0.1.0"
 VARIANTS = tuple(constants.VARIANTS)

@@ -111,14 +111,29 @@ class Poly:
                     out[key] = out.get(key, 0) + v * factor
         return Poly(out)
 
-    def on_axis(self, side: int) -> dict[int, Fraction]:
-        """Restrict to the symmetry axis ``C = side`` (+1 or -1): ``{power of r: coefficient}``."""
+    def on_axis(self, side: int) -> "Poly":
+        """Restrict to the symmetry axis ``C = side`` (+1 or -1): a Laurent polynomial in r alone."""
         if side not in (1, -1):
             raise ValueError("side must be +1 or -1")
-        out: dict[int, Fraction] = {}
+        out: dict[tuple[int, int], Fraction] = {}
         for (m, n), v in self.terms.items():
-            out[m] = out.get(m, 0) + v * side**n
-        return {m: v for m, v in out.items() if v != 0}
+            out[(m, 0)] = out.get((m, 0), 0) + v * side**n
+        return Poly(out)
+
+    def derivative(self) -> "Poly":
+        """``d/dr`` (at fixed C)."""
+        return Poly({(m - 1, n): m * v for (m, n), v in self.terms.items() if m})
+
+    def laurent(self) -> dict[int, Fraction]:
+        """``{power of r: coefficient}`` of a polynomial in r alone (e.g. a field on the axis)."""
+        if any(n for _, n in self.terms):
+            raise ValueError("laurent() needs a polynomial in r only")
+        return {m: v for (m, _), v in sorted(self.terms.items())}
+
+    @staticmethod
+    def in_r(powers) -> "Poly":
+        """The Laurent polynomial ``sum c r^m`` of ``{m: c}``."""
+        return Poly({(m, 0): Fraction(c) for m, c in dict(powers).items()})
 
     def legendre(self) -> dict[int, Fraction]:
         """Legendre coefficients ``{l: a_l}`` of a polynomial in C alone."""

@@ -3,7 +3,7 @@
 The swimmer's spheres sit on the axis, so its right-hand side needs each field and its Laplacian only
 at points ``r e_z`` or ``-r e_z``. Both are exact Laurent polynomials in r, built here once from the
 stored fields (``_poly.Poly.laplacian`` and ``Poly.on_axis``), so the hot path is a handful of powers
-of L instead of nested autodiff of a 3-D field (JAX-NOTES: ~25x faster). The tests check them against
+of L instead of nested autodiff of a 3-D field (~25x faster: docs/numerics.md). The tests check them against
 ``faxen.laplacian`` of the full fields.
 """
 
@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from fractions import Fraction
 
 from . import _poly
 from .fields.fluid import order_polys
@@ -19,16 +18,17 @@ from .fields.fluid import order_polys
 
 @dataclass(frozen=True)
 class AxialField:
-    """``v_z = sum value[m] r^m`` and ``Lap v_z = sum laplacian[m] r^m`` on one side of the axis, per ``f^(n+1)``."""
+    """``v_z`` and ``Lap v_z`` on one side of the axis, each a Laurent polynomial in r (``Poly``), per
+    ``f^(n+1)``."""
 
-    value: tuple[tuple[int, Fraction], ...]
-    laplacian: tuple[tuple[int, Fraction], ...]
+    value: _poly.Poly
+    laplacian: _poly.Poly
 
 
 def axial_of(vr: _poly.Poly, vth: _poly.Poly, side: int) -> AxialField:
     """Any axisymmetric field ``(v_r, v_theta/sin)`` on the axis at ``C = side``."""
     uz = _poly.axial_component(vr, vth)
-    return AxialField(tuple(sorted(uz.on_axis(side).items())), tuple(sorted(uz.laplacian().on_axis(side).items())))
+    return AxialField(uz.on_axis(side), uz.laplacian().on_axis(side))
 
 
 @lru_cache(maxsize=None)

@@ -30,7 +30,7 @@ What the estimate does not cover, because the reference is the model itself: its
 ``choose_method`` warns when one of them exceeds ``tol`` (no method of this model can then promise it):
 
 - ``"first reflection"``: the first reflection's pair-mobility error at the stroke's closest approach,
-  against the exact two-sphere mobility (``two_sphere.first_reflection_error``): 1 % at L = 4.8,
+  against the exact two-sphere mobility (``rigid_pair.first_reflection_error``): 1 % at L = 4.8,
   2.3 % at L = 4, 9.5 % at L = 3; its effect on Ubar is of that relative order;
 - ``"eps expansion"``: the first neglected order, ``(eps max|f|)^(order + 1)`` relative (the estimate of
   ``ExpansionWarning``);
@@ -47,8 +47,9 @@ import jax.numpy as jnp
 
 from ._validate import ModelWarning
 from .cycle import METHODS, mean_velocity
-from .swimmer import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams, prescribed_separation
-from .two_sphere import first_reflection_error_near
+from .dynamics import prescribed_separation
+from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams
+from .rigid_pair import first_reflection_error_near
 
 # Bound on what the "stroke" quadrature leaves, per d^2 |Ubar| (module docstring).
 STROKE_REMAINDER = 0.5

@@ -1,16 +1,17 @@
 """Every exact coefficient of the model, in one place, as ``fractions.Fraction``.
 
-Equation references: "paper" is ``shared/paper/elastic-two-sphere-swimmer.tex`` (section 2 is the
-single sphere, section 3 the swimmer); "NOTES" is ``shared/paper/NOTES.md`` (our own checks of the
-paper). Fields are exact ``Poly`` objects in ``R = r`` and ``C = cos(theta)``; a vector field is the
-pair ``(u_r, u_theta / sin(theta))``. Orders are powers of eps; the fluid field of order n scales as
+Equation references: "paper" is Nasouri, Khot & Elfring, *An elastic two-sphere swimmer in Stokes flow*
+(section 2 is the single sphere, section 3 the swimmer); "docs/physics.md section n" is the project's
+account of our own checks of the paper, each with the test that proves it.
+
+Fields are exact ``Poly`` objects in ``R = r`` and ``C = cos(theta)``; a vector field is the pair ``(u_r, u_theta / sin(theta))``. Orders are powers of eps; the fluid field of order n scales as
 ``f^(n+1)``, the solid field and the shape of order n as ``f^n``.
 
 Two named coefficient sets select the model variant:
 
 * ``PAPER`` - the paper exactly as printed (its numbers reproduce);
-* ``CONSISTENT`` - the corrected values of NOTES section 2 (finite-strain balance with the first
-  Piola stress). Entries not yet re-derived are ``None``; the consistent-model derivation fills them.
+* ``CONSISTENT`` - the corrected values of docs/physics.md section 1.2 (finite-strain balance with the first
+  Piola stress). Entries the consistent model has no use for are ``None``.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ class ShapeMode:
     At order n the no-slip condition is ``v^(n) + s^(n) dv^(0)/dr = U^(n) e_z`` on r = 1 (domain
     perturbation, paper section 2), with ``dv^(0)/dr = (3/2) f sin(theta) e_theta`` there. For
     ``s^(n) = a_l P_l`` the response is ``a_l f`` times this field; the translation ``U`` is fixed by
-    the absence of a Stokeslet (the force is prescribed: NOTES section 2). Derived by
+    the absence of a Stokeslet (the force is prescribed: docs/physics.md section 1.2). Derived by
     ``derivation/shape_modes.py`` (Stokes stream function); checked by autodiff in the tests.
     """
 
@@ -47,7 +48,7 @@ class ShapeMode:
     velocity_r: Poly
     velocity_theta: Poly  # v_theta / sin(theta)
     pressure: Poly
-    translation: Fr  # U per unit amplitude: only P0 and P2 change the drag (NOTES section 2)
+    translation: Fr  # U per unit amplitude: only P0 and P2 change the drag (docs/physics.md section 1.2)
 
 
 SHAPE_MODES = {
@@ -77,7 +78,7 @@ SHAPE_MODES = {
 # --------------------------------------------------------------------------------------------
 # Solid fields of the paper, exactly as printed (paper section 2), in material coordinates.
 # The paper says "reported in terms of spatial variables"; its own equations (material
-# divergence of the Cauchy stress) hold for them read as material fields (NOTES section 2).
+# divergence of the Cauchy stress) hold for them read as material fields (docs/physics.md section 1.2).
 # --------------------------------------------------------------------------------------------
 
 SOLID_PAPER = {
@@ -99,7 +100,7 @@ SOLID_PAPER = {
     ),
 }
 
-# Body force density in the solid's scaling: F^dr/V = (9/2) eps f (NOTES section 1; the printed
+# Body force density in the solid's scaling: F^dr/V = (9/2) eps f (docs/physics.md section 1.1; the printed
 # "+ f(t)" in the O(eps) balance stands for this scaled density).
 BODY_FORCE = Fr(9, 2)
 
@@ -130,9 +131,9 @@ PAPER = Coefficients(
         2: -Fr(31, 304) * (1 + 3 * COS2),  # paper: s^(2) = -(31 f^2/304)(1 + 3 cos 2 theta)
         3: -Fr(2777, 1824) * C**3,  # paper: s^(3) = -(2777 f^3/1824) cos^3 theta
     },
-    velocity2=-Fr(31, 380),  # paper: U_2 = -31/380 (multiplies f^3; NOTES section 1)
+    velocity2=-Fr(31, 380),  # paper: U_2 = -31/380 (multiplies f^3; docs/physics.md section 1.1)
     aspect2=Fr(93, 152),  # paper: aspect ratio 1 - (93/152) f^2 eps^2
-    faxen_b2=Fr(31, 228),  # paper: F_B = 1 + (1/6 + 31/228 eps^2) Lap (f_B^2 added: NOTES section 3)
+    faxen_b2=Fr(31, 228),  # paper: F_B = 1 + (1/6 + 31/228 eps^2) Lap (f_B^2 added: docs/physics.md section 1.4)
     mean_velocity=Fr(24993, 136192),  # paper: Ubar = 24993/136192 eps^3/L^2
     solid=SOLID_PAPER,
 )
@@ -140,14 +141,14 @@ PAPER = Coefficients(
 CONSISTENT = Coefficients(
     name="consistent",
     shape={
-        # Derived by derivation/elastic_sphere.py, as NOTES section 2 [FEM] gives: s^(2) = -(37/76) f^2 P2.
+        # Derived by derivation/elastic_sphere.py, as docs/physics.md section 1.2 gives: s^(2) = -(37/76) f^2 P2.
         2: -Fr(37, 76) * P2,
-        # Derived; NOTES section 2: the P3 coefficient -1213/50160 is gauge invariant, and in the
+        # Derived; docs/physics.md section 1.3: the P3 coefficient -1213/50160 is gauge invariant, and in the
         # centroid gauge (B's centroid at the origin) the shape has no P1 part.
         3: -Fr(1213, 50160) * P3,
     },
-    velocity2=-Fr(37, 380),  # derived; NOTES section 2: U = f [1 - (37/380) f^2 eps^2]
-    aspect2=Fr(111, 152),  # NOTES section 2: aspect ratio 1 - (111/152) f^2 eps^2
+    velocity2=-Fr(37, 380),  # derived; docs/physics.md section 1.2: U = f [1 - (37/380) f^2 eps^2]
+    aspect2=Fr(111, 152),  # docs/physics.md section 1.2: aspect ratio 1 - (111/152) f^2 eps^2
     faxen_b2=None,
     mean_velocity=None,
     # Generated by `python derivation/elastic_sphere.py --emit` (Piola balance, Nanson traction at the
@@ -176,12 +177,12 @@ VARIANTS = {c.name: c for c in (PAPER, CONSISTENT)}
 
 # B's O(eps) shape in the flow of rigid sphere A (unit force, a distance L behind or ahead of B):
 # ``r = 1 + delta_2 P2 + ...`` with ``delta_2 = eps f_A sum_m c_m L^m`` (force-free part; the P3, P4
-# parts start at L^-3, L^-4 and are neglected). NOTES section 4: -(15/4)/L^2 + (105/19)/L^4.
+# parts start at L^-3, L^-4 and are neglected). docs/physics.md section 2.2: -(15/4)/L^2 + (105/19)/L^4.
 AMBIENT_SHAPE2 = {-2: -Fr(15, 4), -4: Fr(105, 19)}
 # A force-free body ``r = 1 + a P_n`` in the pure strain ``E_zz (-x/2, -y/2, z)`` translates at
-# ``G_n a E_zz`` (NOTES section 4: G_1 = 1, G_3 = -3/7); reciprocal to the stresslet of the mode.
+# ``G_n a E_zz`` (docs/physics.md section 2.2: G_1 = 1, G_3 = -3/7); reciprocal to the stresslet of the mode.
 STRAIN_TRANSLATION = {1: Fr(1), 2: Fr(0), 3: -Fr(3, 7)}
-# The sliding surface (NOTES section 5): with u^(1) = (f/2) sin(theta) e_theta on r = 1, B's surface
+# The sliding surface (docs/physics.md section 2.4): with u^(1) = (f/2) sin(theta) e_theta on r = 1, B's surface
 # slips at ``B1 sin(theta) e_theta``, ``B1 = eps (df/dt)/2``: a squirmer, translating at (2/3) B1 with
 # the potential-dipole far field (v_r, v_theta/sin) = B1 (2 C/(3 r^3), 1/(3 r^3)).
 SQUIRMER_VR = Fr(2, 3) * C / R**3
@@ -189,18 +190,18 @@ SQUIRMER_VTH = Fr(1, 3) / R**3
 SQUIRMER_TRANSLATION = Fr(2, 3)
 
 # --------------------------------------------------------------------------------------------
-# Facts about the printed paper that the tests document (NOTES sections 1-3).
+# Facts about the printed paper that the tests document (docs/physics.md section 1).
 # --------------------------------------------------------------------------------------------
 
-# Far field of v^(3): r^2 v_r^(3) -> -STRESSLET3 f^4 (3 C^2 - 1) (NOTES section 1).
+# Far field of v^(3): r^2 v_r^(3) -> -STRESSLET3 f^4 (3 C^2 - 1) (docs/physics.md section 1.1).
 STRESSLET3_PAPER = Fr(8331, 17024)
-# The paper's gauge: u^(3)(0) = -(45/38) f^3 e_z (NOTES section 2).
+# The paper's gauge: u^(3)(0) = -(45/38) f^3 e_z (docs/physics.md section 1.3).
 CENTRE_DISPLACEMENT3_PAPER = -Fr(45, 38)
-# s^(3) of the paper's own fields with the material-to-spatial angle shift kept (NOTES section 2).
+# s^(3) of the paper's own fields with the material-to-spatial angle shift kept (docs/physics.md section 1.2).
 SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT = -C * (1661 * C**2 + 1116) / 1824
 # The correct Piola balance with the paper's fields leaves (15/4) f^2 (x, y, 0) at O(eps^2).
 PIOLA_RESIDUAL2_PAPER = Fr(15, 4)
-# Faxen law of r = 1 + delta P2 (NOTES section 3): U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v.
+# Faxen law of r = 1 + delta P2 (docs/physics.md section 1.4): U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v.
 FAXEN_SPHERE = Fr(1, 6)
 FAXEN_P2_LAPLACIAN = -Fr(1, 6)
 FAXEN_P2_AXIAL = Fr(1, 2)

@@ -41,26 +41,19 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._validate import DriftWarning, guard, is_concrete, overflow_failure, readable, require_float64, warn_expansion
-from .forcing import Sinusoid, cycle_mean
-from .swimmer import (
-    CONTACT,
+from .forcing import cycle_mean
+from .couplings import (
     Monomials,
-    SwimmerConfig,
-    SwimmerParams,
-    _far_field,
-    _solve,
-    driving_force,
     evaluate_monomials,
-    leaf_at,
-    mean_velocity_sensitivities,
+    far_field,
     merge,
-    params_leaf,
-    prescribed_separation,
     sliding_shift_monomials,
     sphere_velocities,
     velocity_monomials,
 )
-from .two_sphere import warn_first_reflection
+from .dynamics import driving_force, mean_velocity_sensitivities, prescribed_separation, solve_cycles
+from .params import CONTACT, SwimmerConfig, SwimmerParams, leaf_at, params_leaf
+from .rigid_pair import warn_first_reflection
 
 # In order of cost.
 METHODS = ("closed", "quadrature", "stroke", "ode")
@@ -112,17 +105,13 @@ def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
         for (_, _, m2), c2 in sliding_shift_monomials(config).items():
             if m1:
                 drift[(1, 2, m1 - 1 + m2)] = drift.get((1, 2, m1 - 1 + m2), 0) + m1 * c1 * c2
-    (drift,) = _far_field(drift)
+    (drift,) = far_field(drift)
     return merge(table_a, table_b, Fraction(1, 2)), merge(drift, {})
 
 
 def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
-    """``<f^k>`` over a period, k = 0..4 (exact for Fourier forcing: trigonometric polynomials)."""
-    forcing = params.forcing
-    if isinstance(forcing, Sinusoid):  # <sin^k> = 1, 0, 1/2, 0, 3/8: odd moments exactly zero
-        return forcing.amplitude ** jnp.arange(MOMENTS + 1) * jnp.array([1.0, 0.0, 0.5, 0.0, 0.375])
-    powers = jnp.arange(MOMENTS + 1)
-    return cycle_mean(lambda t: forcing(t) ** powers, forcing.period, quadrature_points(params, config))
+    """``<f^k>`` over a period, k = 0..4 (exact for a sinusoid and for Fourier forcing)."""
+    return params.forcing.moments(MOMENTS, quadrature_points(params, config))
 
 
 def _in_powers_of_f(table: Monomials, eps, separation):
@@ -197,7 +186,7 @@ def _quadrature(params, config, along_stroke=False):
 
 
 def _ode(params, config):
-    ts, ys = _solve(params, config, trajectory=False)
+    ts, ys = solve_cycles(params, config, trajectory=False)
     ubar, drift = (ys[-1] - ys[0]) / ts[-1]
     return ubar, drift if config.actuation == "force" else jnp.zeros_like(drift)
 
@@ -309,7 +298,7 @@ def mean_velocity_grad(params: SwimmerParams, method: str = "ode", config: Swimm
     paths such as ``("eps", "L")`` or ``("forcing.sin",)``) a dict ``{path: dUbar/dleaf}``; compiled once.
 
     ``mode="forward"`` is cheaper for the handful of scalars (eps, L, nu): for the ODE it solves the
-    forward sensitivity equations beside the state (``swimmer.mean_velocity_sensitivities``), one
+    forward sensitivity equations beside the state (``dynamics.mean_velocity_sensitivities``), one
     column per differentiated entry (restrict them with ``wrt``); for the other methods, jacfwd.
     ``mode="reverse"`` (``RecursiveCheckpointAdjoint``) for many forcing coefficients.
     """

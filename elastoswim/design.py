@@ -37,8 +37,8 @@ from ._progress import Progress
 from ._validate import DriftWarning, is_concrete, readable
 from .cycle import METHODS, _rates_jit
 from .forcing import Fourier
-from .swimmer import CONTACT, SwimmerConfig, SwimmerParams
-from .two_sphere import first_reflection_approach
+from .params import CONTACT, SwimmerConfig, SwimmerParams
+from .rigid_pair import first_reflection_approach
 
 OBJECTIVES = ("velocity", "efficiency")
 # Redraws of the progress bar over a run.

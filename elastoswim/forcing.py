@@ -1,13 +1,17 @@
 """Periodic forcing profiles ``f(t)``: the force density on sphere A, ``F_A/V = (9/2) eps f(t) e_z``.
 
-Each profile is an immutable pytree whose numbers are arrays (so ``jax.grad`` and ``optax`` act on
-them and sweeps do not recompile). Every profile has a period and is zero-mean: a force with a
-non-zero mean would drive the spheres steadily apart or together, and no stroke would repeat.
-Time is in units of R0/U_ch, so ``f`` is also sphere A's isolated velocity.
+Every profile is an ``AbstractForcing``: an immutable pytree whose numbers are arrays (so ``jax.grad``
+and ``optax`` act on them and sweeps do not recompile), with a period and zero mean (a force with a
+non-zero mean would drive the spheres steadily apart or together, and no stroke would repeat), and the
+methods every consumer needs: value, derivative, integral, moments, peak, minimum quadrature points and
+its own input checks. ``Sinusoid``, ``Fourier`` and ``Periodic`` are final. Time is in units of
+R0/U_ch, so ``f`` is also sphere A's isolated velocity.
 """
 
 from __future__ import annotations
 
+import abc
+import math
 from typing import Callable
 
 import equinox as eqx
@@ -43,7 +47,49 @@ def _eager_frequency(nu, where: str):
     return nu
 
 
-class Sinusoid(eqx.Module):
+class AbstractForcing(eqx.Module):
+    """A zero-mean periodic profile of frequency ``nu`` (an array leaf): the interface of every forcing."""
+
+    nu: eqx.AbstractVar[jax.Array]
+
+    @property
+    @abc.abstractmethod
+    def quadrature_minimum(self) -> int:
+        """Trapezoidal points per period that integrate a degree-4 polynomial of f exactly (1: unknown)."""
+
+    @property
+    def period(self):
+        """``2 pi / nu`` (units of R0/U_ch)."""
+        return 2 * jnp.pi / self.nu
+
+    @abc.abstractmethod
+    def __call__(self, t):
+        """``f(t)``, t any shape."""
+
+    @abc.abstractmethod
+    def derivative(self, t):
+        """``df/dt``."""
+
+    @abc.abstractmethod
+    def integral(self, t):
+        """``int_0^t f``."""
+
+    @abc.abstractmethod
+    def peak(self) -> float:
+        """``max |f|`` (host value, for warnings and bounds)."""
+
+    @abc.abstractmethod
+    def failures(self) -> list:
+        """``(predicate, message)`` pairs, true where the profile is outside its domain."""
+
+    def moments(self, degree: int, points: int):
+        """``<f^k>`` over a period for k = 0..degree, shape (degree + 1,), by the ``points``-point trapezoidal
+        rule (exact for trigonometric polynomials of degree < points)."""
+        powers = jnp.arange(degree + 1)
+        return cycle_mean(lambda t: self(t) ** powers, self.period, points)
+
+
+class Sinusoid(AbstractForcing):
     """The paper's forcing ``f(t) = amplitude * sin(nu t)``."""
 
     nu: jax.Array
@@ -55,10 +101,6 @@ class Sinusoid(eqx.Module):
 
     # The velocity is a polynomial of degree <= 4 in f: harmonics <= 4, exact with 5 trapezoidal points.
     quadrature_minimum = 5
-
-    @property
-    def period(self):
-        return 2 * jnp.pi / self.nu
 
     def __call__(self, t):
         return self.amplitude * jnp.sin(self.nu * t)
@@ -75,11 +117,16 @@ class Sinusoid(eqx.Module):
         """``max |f|`` (host value, for warnings)."""
         return float(np.abs(self.amplitude))
 
+    def moments(self, degree: int, points: int = 0):
+        """``<sin^k> = binom(k, k/2) / 2^k`` for even k, exactly zero for odd k (no quadrature)."""
+        exact = [math.comb(k, k // 2) / 2**k if k % 2 == 0 else 0.0 for k in range(degree + 1)]
+        return self.amplitude ** jnp.arange(degree + 1) * jnp.asarray(exact)
+
     def failures(self):
         return [*frequency_failures(self.nu), finite_failure(self.amplitude, "Sinusoid.amplitude")]
 
 
-class Fourier(eqx.Module):
+class Fourier(AbstractForcing):
     """Zero-mean Fourier series ``f(t) = sum_{k=1}^K cos_k cos(k nu t) + sin_k sin(k nu t)``.
 
     ``cos``, ``sin``: arrays of shape (K,). ``Fourier.from_sinusoid(nu, K)`` starts from the paper's forcing.
@@ -114,10 +161,6 @@ class Fourier(eqx.Module):
         """Trapezoidal points that integrate a degree-4 polynomial of f (harmonics <= 4K) exactly."""
         return 4 * self.harmonics + 1
 
-    @property
-    def period(self):
-        return 2 * jnp.pi / self.nu
-
     def _phases(self, t):
         """``k nu t`` with shape ``t.shape + (K,)``, and ``k nu`` (K,)."""
         t = jnp.asarray(t)
@@ -147,7 +190,7 @@ class Fourier(eqx.Module):
         return [*frequency_failures(self.nu), finite_failure(self.cos, "Fourier.cos"), finite_failure(self.sin, "Fourier.sin")]
 
 
-class Periodic(eqx.Module):
+class Periodic(AbstractForcing):
     """Any periodic, zero-mean callable ``fn(t)`` with period ``2 pi / nu`` (for experiments).
 
     ``fn`` is static (part of the compiled program); ``nu`` is an array. Periodicity, zero mean and
@@ -165,10 +208,6 @@ class Periodic(eqx.Module):
 
     # Unknown bandwidth: the configuration's quadrature_points decide (spectral for smooth fn).
     quadrature_minimum = 1
-
-    @property
-    def period(self):
-        return 2 * jnp.pi / self.nu
 
     def __call__(self, t):
         return self.fn(t)

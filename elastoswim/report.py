@@ -32,7 +32,7 @@ from .cycle import mean_velocity
 from .faxen import faxen_paper_elastic
 from .fields import fluid_velocity_term, surface_radius
 from .forcing import Sinusoid
-from .swimmer import SwimmerConfig, SwimmerParams
+from .params import SwimmerConfig, SwimmerParams
 
 # "(reproduced)" when the library's value is the printed one to this relative accuracy (the read-off
 # routes are exact up to round-off, ~1e-13, or Richardson-extrapolated, ~1e-11).

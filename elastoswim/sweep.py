@@ -25,7 +25,7 @@ from jax.sharding import Mesh, PartitionSpec
 
 from ._progress import Progress
 from ._validate import readable, require_float64
-from .swimmer import SwimmerParams, leaf_at, params_leaf
+from .params import SwimmerParams, leaf_at, params_leaf
 
 AXIS = "sweep"
 

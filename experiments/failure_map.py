@@ -22,7 +22,7 @@ from matplotlib.ticker import NullFormatter
 import numpy as np
 
 import elastoswim as es
-from elastoswim import two_sphere as ts
+from elastoswim import rigid_pair as ts
 from elastoswim._validate import EXPANSION_WARN
 from elastoswim.constants import VARIANTS
 
@@ -54,7 +54,7 @@ def error_map(ax, fig, Ls, nus, method, reference, feasible, title) -> None:
     mesh = ax.pcolormesh(Ls, nus, error.T, cmap="viridis", vmin=-8, vmax=0, shading="nearest")
     ax.contour(Ls, nus, error.T, levels=[-3, -2], colors="w", linewidths=0.8)
     contact = np.geomspace(nus[0], nus[-1], 100)
-    ax.plot(es.swimmer.CONTACT + 4 / contact, contact, "k-", lw=1.2, label="contact: $L = 2 + 4/\\nu$ (raises)")
+    ax.plot(es.params.CONTACT + 4 / contact, contact, "k-", lw=1.2, label="contact: $L = 2 + 4/\\nu$ (raises)")
     ax.axvline(ts.REFLECTION_LIMIT, color="0.7", lw=1, label="first reflection off > 1 % (warns)")
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -117,7 +117,7 @@ def main() -> None:
     Ls, nus = np.geomspace(3.0, 60.0, n), np.geomspace(0.5, 50.0, n)
     L_grid, nu_grid = np.meshgrid(Ls, nus, indexing="ij")
     # The leading-order stroke of the sinusoid reaches L - 4/nu; the library refuses contact there.
-    feasible = L_grid - 4 / nu_grid > es.swimmer.CONTACT + 0.05
+    feasible = L_grid - 4 / nu_grid > es.params.CONTACT + 0.05
     reference = np.full(feasible.shape, np.nan)
     config = es.SwimmerConfig(solver="dopri8", rtol=1e-12, atol=1e-15)
     reference[feasible] = mean_velocity_batch("ode", EPS, L_grid[feasible], nu_grid[feasible], config)

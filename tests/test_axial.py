@@ -8,7 +8,8 @@ import pytest
 
 import elastoswim as es
 from elastoswim.axial import axial_field
-from elastoswim.swimmer import SwimmerConfig, sphere_velocities, velocity_monomials
+from elastoswim import SwimmerConfig
+from elastoswim.couplings import sphere_velocities, velocity_monomials
 
 
 @pytest.mark.parametrize("variant", ["paper", "consistent"])
@@ -21,7 +22,7 @@ def test_axial_faxen_equals_autodiff(variant, n, side, rng):
         c = rng.uniform(0.0, 0.5)
         expected = es.faxen(u, x0, c)
         field = axial_field(variant, n, side)
-        laurent = lambda terms: sum(float(k) * r**m for m, k in terms)  # noqa: E731
+        laurent = lambda poly: sum(float(k) * r**m for m, k in poly.laurent().items())  # noqa: E731
         got = laurent(field.value) + c * laurent(field.laplacian)
         # Exact polynomial vs forward-over-forward autodiff: round-off only.
         np.testing.assert_allclose(got, expected[2], rtol=1e-12, atol=1e-15)

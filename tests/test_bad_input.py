@@ -41,7 +41,7 @@ def test_closed_form_honours_length_actuation(variant):
         p = es.SwimmerParams(0.05, L, es.Sinusoid(10.0))
         closed, quadrature = (float(es.mean_velocity(p, m, config)) for m in ("closed", "quadrature"))
         force = float(es.mean_velocity(p, "closed", config.replace(actuation="force")))
-        g = float(es.two_sphere.first_reflection_approach(L))
+        g = float(es.rigid_pair.first_reflection_approach(L))
         assert abs(closed / quadrature - 1) < 0.5 * abs(force / quadrature - 1)
         power = 2 if variant == "consistent" else 4  # Ubar ~ eps <f^2> / L^2 or eps^3 <f^4> / L^2
         np.testing.assert_allclose(closed / force, 1 / g**power, rtol=2e-3)

@@ -95,7 +95,7 @@ def test_model_errors_name_what_the_estimate_leaves_out():
     """The estimate is against the model itself; its own first-reflection error (at the stroke's closest
     approach, L - 4/nu for the sinusoid) and the first neglected eps order come with the choice, and a
     tolerance below them is flagged: no method of this model can promise it."""
-    import elastoswim.two_sphere as ts
+    import elastoswim.rigid_pair as ts
 
     config = es.SwimmerConfig(variant="consistent", actuation="length")
     near = es.SwimmerParams(0.1, 4.0, es.Sinusoid(10.0))

@@ -11,7 +11,7 @@ import elastoswim as es
 from elastoswim.axial import axial_of
 from elastoswim.constants import SHAPE_MODES, STRAIN_TRANSLATION
 from elastoswim.cycle import closed_form_monomials
-from elastoswim.swimmer import velocity_monomials
+from elastoswim.couplings import velocity_monomials
 
 C = es.SwimmerConfig
 CONSISTENT = C(variant="consistent")
@@ -30,9 +30,9 @@ def test_reciprocity_of_each_shape_mode(n):
     """B of fixed shape ``1 + a P_n``: A's velocity in B's mode flow (its 1/L^2 stresslet) and B's
     translation ``G_n a E_zz`` in A's strain cancel in U_A + U_B, for any a, f (exact rationals)."""
     mode = axial_of(SHAPE_MODES[n].velocity_r, SHAPE_MODES[n].velocity_theta, -1)  # at A, behind B
-    stresslet = dict(mode.value).get(-2, Fraction(0))  # per a f_B
+    stresslet = mode.value.laurent().get(-2, Fraction(0))  # per a f_B
     rigid = axial_of(es.constants.RIGID_VR, es.constants.RIGID_VTH, 1)  # A's unit field at B
-    strain = -1 * dict(rigid.value)[-1]  # d/dL of (3/2)/L: E_zz per f_A, 1/L^2 part
+    strain = -1 * rigid.value.laurent()[-1]  # d/dL of (3/2)/L: E_zz per f_A, 1/L^2 part
     # f_A = -f_B: U_A + U_B at O(a/L^2) = a f_B (stresslet - G_n strain).
     assert stresslet - STRAIN_TRANSLATION[n] * strain == 0
     assert n == 2 or stresslet != 0  # P1 and P3 do carry a stresslet; P2 (fore-aft symmetric) none
@@ -68,8 +68,8 @@ def test_consistent_mean_velocity_scaling_in_eps_and_L():
     assert abs(ode[-1] / closed[-1] - 1) < 0.01
 
 
-def test_force_actuation_drift_of_L_matches_notes():
-    """d<L>/dt = (7/8) eps / Lbar^2 (NOTES section 5): 3/8 from B's deformation by A, 1/2 from sliding."""
+def test_force_actuation_drift_of_L():
+    """d<L>/dt = (7/8) eps / Lbar^2 (docs/physics.md section 2.4): 3/8 from B's deformation by A, 1/2 from sliding."""
     def drift(eps, L, **switches):
         p = params(eps, L, 5.0)
         tr = es.simulate(p, CONSISTENT.replace(cycles=2, **switches))
@@ -103,7 +103,8 @@ def test_length_actuation_force_holds_the_prescribed_stroke(variant):
     """Under length actuation L(t) is prescribed (periodic by construction); what can fail is the internal
     force: it must make the pair's stroke rate the prescribed one, and for rigid spheres it is exactly
     profile / g(L) (g the first-reflection pair mobility)."""
-    from elastoswim.swimmer import internal_force, sphere_velocities
+    from elastoswim.couplings import sphere_velocities
+    from elastoswim.dynamics import internal_force
 
     config = C(variant=variant, actuation="length", sliding=False)
     for eps, L, profile in [(0.1, 10.0, 0.7), (0.3, 4.0, -0.9), (0.0, 6.0, 0.5)]:

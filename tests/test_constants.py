@@ -12,7 +12,7 @@ from elastoswim._poly import C, Poly, R, legendre_poly
 def test_drag_law_and_aspect_ratio_follow_from_the_p2_shape(coeffs):
     a2 = coeffs.shape[2].legendre()
     assert set(a2) == {2}, "s^(2) is a pure P2 mode (volume conserved, no P0)"
-    # U = f (1 + delta/5) for r = 1 + delta P2 (NOTES section 2)
+    # U = f (1 + delta/5) for r = 1 + delta P2 (docs/physics.md section 1.2)
     assert coeffs.velocity2 == a2[2] * c.SHAPE_MODES[2].translation == a2[2] / 5
     # axial/equatorial = (1 + a2)/(1 - a2/2) = 1 + (3/2) a2 + O(a2^2)
     assert coeffs.aspect2 == -Fr(3, 2) * a2[2]
@@ -31,10 +31,10 @@ def test_stresslet_of_the_paper_third_order_field():
     amplitudes = c.PAPER.shape[3].legendre()
     far = sum((a * _far_field_radial(c.SHAPE_MODES[k].velocity_r) for k, a in amplitudes.items()), Poly())
     assert far == -c.STRESSLET3_PAPER * (3 * C**2 - 1)
-    # 7/5 of the stresslet comes from the P1 (gauge) part of s^(3) (NOTES section 4)
+    # 7/5 of the stresslet comes from the P1 (gauge) part of s^(3) (docs/physics.md section 2.2)
     p1 = amplitudes[1] * _far_field_radial(c.SHAPE_MODES[1].velocity_r)
     assert p1 == Fr(7, 5) * far
-    # The paper's swimmer coefficient is (1/2)(3/8)(8331/8512) (NOTES section 4)
+    # The paper's swimmer coefficient is (1/2)(3/8)(8331/8512) (docs/physics.md section 2.2)
     assert c.PAPER.mean_velocity == Fr(1, 2) * Fr(3, 8) * 2 * c.STRESSLET3_PAPER
 
 

@@ -58,7 +58,7 @@ def test_closed_form_equals_far_field_quadrature(kind, rng):
 def test_full_quadrature_approaches_closed_form_as_inverse_L_squared():
     Ls = np.array([10.0, 20.0, 40.0, 80.0])
     rel = [float(es.mean_velocity(params(L=L), "quadrature") / es.mean_velocity(params(L=L), "closed")) - 1 for L in Ls]
-    # NOTES section 4: the full fields carry relative corrections O(1/L^2).
+    # docs/physics.md section 2.2: the full fields carry relative corrections O(1/L^2).
     assert abs(slope(Ls, rel) + 2) < 0.05
 
 

@@ -27,7 +27,7 @@ def test_quadratic_flow_picks_up_the_laplacian():
 
 @pytest.mark.parametrize("L", [2.5, 4.0, 10.0, 31.0])
 def test_rigid_first_reflection_is_rotne_prager(L):
-    """A rigid sphere with force f moves its neighbour at ``f (3/(2L) - 1/L^3)`` (NOTES section 4)."""
+    """A rigid sphere with force f moves its neighbour at ``f (3/(2L) - 1/L^3)`` (docs/physics.md section 2.2)."""
     f = 0.8
     flow = lambda x: es.fluid_velocity_term(x, f, 0)  # noqa: E731
     velocity = es.faxen_rigid(flow, jnp.array([0.0, 0.0, L]))
@@ -54,7 +54,7 @@ def test_paper_elastic_coefficient_carries_the_force_squared():
     flow = lambda x: es.fluid_velocity_term(x, 1.0, 0)  # noqa: E731
     r, eps = 3.0, 0.2
     x0 = jnp.array([0.0, 0.0, r])
-    laplacian = dict(axial_field("paper", 0, 1).laplacian)
+    laplacian = axial_field("paper", 0, 1).laplacian.laurent()
     np.testing.assert_allclose(sum(float(c) * r**m for m, c in laplacian.items()), -3 / r**3, rtol=1e-15)
     for f_b in (0.5, -0.5, 0.0):
         expected = 3 / (2 * r) - 1 / (2 * r**3) + (1 / 6 + 31 / 228 * eps**2 * f_b**2) * (-3 / r**3)
@@ -62,6 +62,6 @@ def test_paper_elastic_coefficient_carries_the_force_squared():
 
 
 def test_paper_faxen_coefficient_follows_from_neither_shape_term():
-    """NOTES section 3: 31/228 is neither -delta/6 nor delta/2 per (eps f)^2 of the paper's P2 shape."""
+    """docs/physics.md section 1.4: 31/228 is neither -delta/6 nor delta/2 per (eps f)^2 of the paper's P2 shape."""
     delta = c.PAPER.shape[2].legendre()[2]
     assert c.PAPER.faxen_b2 not in (c.FAXEN_P2_LAPLACIAN * delta, c.FAXEN_P2_AXIAL * delta)

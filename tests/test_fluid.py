@@ -70,7 +70,7 @@ def printed_p3(x, f):
 
 
 def notes_consistent_v2(x, f):
-    """NOTES section 2, corrected O(eps^2) fluid field."""
+    """docs/physics.md section 1.2, corrected O(eps^2) fluid field."""
     r, C, _ = _spherical(x)
     vr = -37 * C * f**3 * (45 * C**2 * r**2 - 45 * C**2 - 25 * r**2 + 27) / (760 * r**5)
     vth = -37 * f**3 * (45 * C**2 * r**2 - 135 * C**2 - 5 * r**2 + 27) / (3040 * r**5)
@@ -122,7 +122,7 @@ def test_velocity_equals_the_printed_formula(points, n, variant, reference):
 
 
 def test_mended_pressures_differ_from_the_printed_ones_only_in_the_slips(points):
-    # p2: sign of the second term; p3: r^-3 instead of r^-4 (NOTES section 1).
+    # p2: sign of the second term; p3: r^-3 instead of r^-4 (docs/physics.md section 1.1).
     r = jnp.linalg.norm(points, axis=1)
     p3 = es.fluid_pressure_term(points, F, 3)
     np.testing.assert_allclose(p3, jax.vmap(lambda x: printed_p3(x, F))(points) * r, atol=1e-14)

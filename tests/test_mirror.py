@@ -12,7 +12,7 @@ import pytest
 
 import elastoswim as es
 from elastoswim.cycle import closed_form_monomials
-from elastoswim.swimmer import rate_monomials, sliding_shift_monomials, velocity_monomials
+from elastoswim.couplings import rate_monomials, sliding_shift_monomials, velocity_monomials
 
 SWITCHES = ("faxen", "far_field", "deformation", "strain", "sliding")
 

@@ -14,7 +14,7 @@ import pytest
 pytest.importorskip("skfem")
 pytest.importorskip("gmsh")
 
-from elastoswim import constants, two_sphere
+from elastoswim import constants, rigid_pair
 from elastoswim.reference import ConvergenceError, OddFit, PairModel, even_part, mean_velocity, solve_pair
 
 slow = pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="slow: set ELASTOSWIM_SLOW=1")
@@ -56,7 +56,7 @@ def far_pair():
 def test_rigid_pair_matches_the_exact_approach_mobility(L):
     # Measured at resolution 0.1: relative errors 7e-5 (L = 2.5), 3e-5 (3), 2e-5 (4), 2e-5 (6).
     solution = PairModel(L, resolution=0.1).solve(0.0, 1.0)
-    exact = float(two_sphere.approach_mobility(L))
+    exact = float(rigid_pair.approach_mobility(L))
     assert abs(solution.U_A / exact - 1) < 1e-4, (L, solution.U_A, exact)
     assert abs(-solution.U_B / exact - 1) < 1e-4, (L, solution.U_B, exact)
     # Nothing loads B at eps = 0: one fluid solve, the solid's Newton at round-off.
@@ -65,7 +65,7 @@ def test_rigid_pair_matches_the_exact_approach_mobility(L):
 
 def test_rigid_pair_converges_at_third_order():
     L = 3.0
-    exact = float(two_sphere.approach_mobility(L))
+    exact = float(rigid_pair.approach_mobility(L))
     sizes = np.array([0.4, 0.2, 0.1])
     errors = np.array([abs(PairModel(L, resolution=h).solve(0.0, 1.0).U_A / exact - 1) for h in sizes])
     slope = np.polyfit(np.log(sizes), np.log(errors), 1)[0]

@@ -58,7 +58,7 @@ def _radius_error(theta_material, eps, shape3):
 
 
 def test_exact_geometry_needs_the_angle_shift_at_third_order():
-    """The printed s^(3) drops ``-u_theta^(1) ds^(2)/dtheta``; with it the error is O(eps^4) (NOTES 2)."""
+    """The printed s^(3) drops ``-u_theta^(1) ds^(2)/dtheta``; with it the error is O(eps^4) (docs/physics.md section 1.2)."""
     printed, shifted = c.PAPER.shape[3], c.SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT
     for n in range(4):
         coefficient = on_points(lambda t: taylor(lambda e: _radius_error(t, e, shifted), n)(), THETAS)

@@ -1,4 +1,4 @@
-"""Solid fields: the paper's own equations hold; the correct finite-strain balance does not (NOTES 2)."""
+"""Solid fields: the paper's own equations hold; the correct finite-strain balance does not (docs/physics.md section 1.2)."""
 
 import equinox as eqx
 import jax
@@ -41,7 +41,7 @@ def paper_balance(X, eps):
 
 
 def piola_balance(X, eps):
-    """The correct balance: ``Div_X(sigma . cof F) + b`` (NOTES section 2)."""
+    """The correct balance: ``Div_X(sigma . cof F) + b`` (docs/physics.md section 1.2)."""
 
     def piola(Y):
         Fg = deformation_gradient(Y, eps)
@@ -136,7 +136,7 @@ def test_paper_interface_conditions_order_three():
 
 
 def test_paper_gauge_of_the_third_order_displacement():
-    """``u^(3)(0) = -(45/38) f^3 e_z`` (NOTES section 2)."""
+    """``u^(3)(0) = -(45/38) f^3 e_z`` (docs/physics.md section 1.3)."""
     centre = es.solid_displacement_term(jnp.zeros(3), F, 3)
     np.testing.assert_allclose(centre, float(c.CENTRE_DISPLACEMENT3_PAPER) * F**3 * E_Z, atol=1e-15)
 
@@ -211,7 +211,7 @@ def test_consistent_no_slip_at_the_material_surface(n):
 
 
 def test_paper_fields_fail_the_consistent_traction_condition():
-    """The paper's O(eps^2) fields violate the Nanson traction condition (NOTES section 2)."""
+    """The paper's O(eps^2) fields violate the Nanson traction condition (docs/physics.md section 1.2)."""
 
     def residual2(theta):
         N = sphere_point(theta)

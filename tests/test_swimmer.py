@@ -35,7 +35,7 @@ def test_rigid_stroke_integrates_exactly():
     lhs = [quad(lambda l: 1 / g(l), 8.0, float(L), epsabs=1e-13)[0] for L in tr.separation[::8]]
     rhs = -2 * (1 - np.cos(np.asarray(tr.ts[::8])))
     np.testing.assert_allclose(lhs, rhs, atol=1e-9)
-    # NOTES section 5: L_min 4.93 instead of 4.00 at nu = 1, L0 = 8.
+    # docs/physics.md section 2.4: L_min 4.93 instead of 4.00 at nu = 1, L0 = 8.
     assert abs(float(jnp.min(tr.separation)) - 4.93) < 0.01
 
 

@@ -3,7 +3,7 @@
 Order 0 is the rigid sphere; order 1 vanishes (``U_1 = 0``, paper section 2); orders 2 and 3 are
 the Stokes flows forced by the shapes ``s^(2)``, ``s^(3)`` through the perturbed no-slip condition,
 built from the exact shape-mode responses of ``constants.SHAPE_MODES``. For variant "paper" this
-reproduces the printed ``v^(2)``, ``v^(3)`` exactly and mends the printed pressures (NOTES section 1:
+reproduces the printed ``v^(2)``, ``v^(3)`` exactly and mends the printed pressures (docs/physics.md section 1.1:
 the sign in ``p^(2)`` and the power ``r^-3`` in ``p^(3)``), which the tests check.
 """
 

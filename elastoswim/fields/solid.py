@@ -2,7 +2,7 @@
 
 Variant "paper" returns the printed fields (``constants.SOLID_PAPER``). They satisfy the paper's own
 equations, which take the material divergence of the Cauchy stress; the correct first-Piola balance
-fails at O(eps^2) (NOTES section 2, documented in the tests). Variant "consistent" returns the fields
+fails at O(eps^2) (docs/physics.md section 1.2, documented in the tests). Variant "consistent" returns the fields
 of ``derivation/elastic_sphere.py``: first-Piola balance, ``det F = 1``, traction continuity per
 reference area with the fluid stress at the deformed point, centroid gauge ``int u dV = 0``.
 """

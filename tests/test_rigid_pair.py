@@ -1,4 +1,4 @@
-"""Exact axial drag of two equal spheres (elastoswim.two_sphere) against independent references.
+"""Exact axial drag of two equal spheres (elastoswim.rigid_pair) against independent references.
 
 Where each reference comes from:
 * Stimson & Jeffery's (1926) boundary-value problem itself: their stream function, per-mode boundary
@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 import elastoswim as es
-from elastoswim import two_sphere as ts
+from elastoswim import rigid_pair as ts
 
 DRAGS = [ts.equal_velocity_drag, ts.approach_drag]
 # One long truncation for every near-contact check (one compilation): ~40/alpha terms suffice down to
@@ -259,7 +259,7 @@ def test_stored_reflection_limit_and_the_swimmers_warning():
 def test_the_warning_works_next_to_contact():
     """The warning needs the exact error there: it sums enough terms rather than refusing."""
     import elastoswim as es
-    from elastoswim.two_sphere import warn_first_reflection
+    from elastoswim.rigid_pair import warn_first_reflection
 
     with pytest.warns(es.FirstReflectionWarning, match=r"L = 2\.0005 < 4\.8: .* off the exact two-sphere value"):
         warn_first_reflection(2.0005, "here")

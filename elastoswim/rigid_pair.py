@@ -46,7 +46,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._validate import FirstReflectionWarning, as_real, readable
-from .swimmer import CONTACT
+from .params import CONTACT
 
 # Neglected tail < ~1e-16 relative down to L = 2.01 (module docstring); a few hundred terms are cheap.
 DEFAULT_TERMS = 400

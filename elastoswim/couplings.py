@@ -1,0 +1,199 @@
+"""The first-reflection velocities of the two spheres, exactly: the coupling tables of both variants.
+
+Each sphere's axial velocity is an exact polynomial in eps, f and 1/L, stored as ``Monomials``
+``{(n, k, m): c}``, meaning ``sum c eps^n f^k L^m`` with ``f = f_A = -f_B``, built once per configuration
+from the stored fields (``axial``: each field and its Laplacian on the axis) and evaluated in the ODE's
+hot path as a few dozen multiply-adds.
+
+Variant "paper" is the paper's first reflection (section 3), exactly: ``U_A = f_A + F_A[v_B](x_A)`` with
+B's field of orders 0, 2, 3 and ``F_A = 1 + (1/6) Lap``; ``U_B = f_B (1 + U_2 eps^2 f_B^2) + F_B[v_A](x_B)``
+with A's rigid field and ``F_B = 1 + (1/6 + (31/228) eps^2 f_B^2) Lap`` (the printed coefficient lacks the
+``f_B^2`` its shape carries: docs/physics.md section 2). B is not deformed by A's flow.
+
+Variant "consistent" completes the first reflection (coefficients from ``derivation/``): B's own fields
+from the corrected solid problem (``U_2 = -37/380``, ``s^(2) = -(37/76) f^2 P2``,
+``s^(3) = -(1213/50160) f^3 P3`` with B's centroid as its position); B's Faxen law is that of its P2 shape,
+``U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v``; and three couplings the paper drops, each
+switchable (``SwimmerConfig``): ``deformation`` (B's P2 shape
+``delta_2 = s eps f_A (-(15/4)/L^2 + (105/19)/L^4)`` in A's strain: its mobility ``f_B delta_2/5``, its
+Faxen law, and its flow at A), ``strain`` (the translation ``G_n a_n E_zz`` of B's odd shape modes in A's
+strain, the reciprocal partner of their stresslet at A) and ``sliding`` (B's surface slips at
+``eps (df_B/dt)/2 sin(theta) e_theta``: a squirmer moving at ``eps (df_B/dt)/3`` with a potential-dipole
+field at A). Every term driven by A's strain carries the orientation ``s`` (a mirror image swims the
+other way: ``tests/test_mirror.py``).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from functools import lru_cache
+
+import jax.numpy as jnp
+
+from ._poly import Poly
+from ._validate import variant_coefficients
+from .axial import axial_field, axial_of
+from .constants import (
+    AMBIENT_SHAPE2,
+    CONSISTENT,
+    FAXEN_P2_AXIAL,
+    FAXEN_P2_LAPLACIAN,
+    FAXEN_SPHERE,
+    PAPER,
+    SHAPE_MODES,
+    SQUIRMER_TRANSLATION,
+    SQUIRMER_VR,
+    SQUIRMER_VTH,
+    STRAIN_TRANSLATION,
+)
+from .params import SwimmerConfig
+
+Monomials = dict[tuple[int, int, int], Fraction]
+
+
+def add_terms(table: Monomials, n: int, k: int, laurent: Poly, scale) -> None:
+    """``table += scale eps^n f^k laurent(L)`` in place (``laurent`` a polynomial in r = L alone)."""
+    for m, c in laurent.laurent().items():
+        table[(n, k, m)] = table.get((n, k, m), 0) + scale * c
+
+
+def merge(a: Monomials, b: Monomials, scale=1) -> Monomials:
+    """``scale (a + b)``, zero terms dropped."""
+    out = {key: scale * (a.get(key, 0) + b.get(key, 0)) for key in a.keys() | b.keys()}
+    return {key: c for key, c in out.items() if c}
+
+
+def far_field(*tables: Monomials) -> tuple[Monomials, ...]:
+    """Keep, for each (n, k), only the slowest-decaying power of L over all the tables together
+    (so a term of one sphere is never kept while its partner of the same power is dropped)."""
+    top: dict[tuple[int, int], int] = {}
+    for table in tables:
+        for n, k, m in table:
+            top[(n, k)] = max(m, top.get((n, k), m))
+    return tuple({key: c for key, c in table.items() if key[2] == top[key[:2]]} for table in tables)
+
+
+def _b_field_at_a(config: SwimmerConfig, faxen) -> Monomials:
+    """A in B's own field of orders 0, 2, 3 (A sits at C = -s in B's frame), ``F_A = 1 + (1/6) Lap``."""
+    on_a: Monomials = {}
+    for n in (0, 2, 3):
+        if n <= config.order:
+            field = axial_field(config.variant, n, -config.orientation)
+            sign = (-1) ** (n + 1)  # f_B^(n+1)
+            add_terms(on_a, n, n + 1, field.value, sign)
+            add_terms(on_a, n, n + 1, field.laplacian, sign * faxen)
+    return on_a
+
+
+def _a_field_at_b(config: SwimmerConfig, faxen):
+    """B in A's rigid field (B sits at C = +s in A's frame) with ``1 + (1/6) Lap``; returns the table and
+    the axial field for the corrections of each variant."""
+    rigid = axial_field(config.variant, 0, config.orientation)
+    on_b: Monomials = {}
+    add_terms(on_b, 0, 1, rigid.value, 1)
+    add_terms(on_b, 0, 1, rigid.laplacian, faxen)
+    return on_b, rigid
+
+
+def _paper_couplings(config: SwimmerConfig, faxen):
+    on_a = _b_field_at_a(config, faxen)
+    on_b, rigid = _a_field_at_b(config, faxen)
+    if config.order >= 2 and config.faxen:
+        add_terms(on_b, 2, 3, rigid.laplacian, PAPER.faxen_b2)  # f_A f_B^2 = f^3
+    return on_a, on_b
+
+
+def _consistent_couplings(config: SwimmerConfig, faxen):
+    s = config.orientation
+    on_a = _b_field_at_a(config, faxen)
+    on_b, rigid = _a_field_at_b(config, faxen)
+    # A's flow along the axis at B: v_z(z_A + s L) = value(L), so E_zz = s value'(L), d_zz v_z = value''(L).
+    strain = s * rigid.value.derivative()
+    curvature = rigid.value.derivative().derivative()
+    # Faxen law of B's P2 shape delta, per delta: (-1/6) Lap v + (1/2) d_zz v (faxen.faxen_deformed).
+    shape_faxen = FAXEN_P2_LAPLACIAN * rigid.laplacian + FAXEN_P2_AXIAL * curvature if config.faxen else Poly()
+    if config.order >= 2:
+        delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2
+        add_terms(on_b, 2, 3, shape_faxen, delta_self)  # f_A f_B^2 = f^3
+    if config.order >= 1 and config.deformation:
+        # B's P2 shape is driven by A's strain E_zz at B, which is odd in the direction from A to B:
+        # delta_2 = s eps f_A sum_m c_m L^m, so a mirror image (s, f) -> (-s, -f) keeps B's shape.
+        delta = s * Poly.in_r(AMBIENT_SHAPE2)  # per eps f_A
+        add_terms(on_b, 1, 2, delta, -SHAPE_MODES[2].translation)  # mobility f_B delta/5; f_A f_B = -f^2
+        add_terms(on_b, 1, 2, delta * shape_faxen, 1)  # f_A delta (...); f_A^2 = f^2
+        mode = axial_of(SHAPE_MODES[2].velocity_r, SHAPE_MODES[2].velocity_theta, -s)
+        add_terms(on_a, 1, 2, delta * (mode.value + faxen * mode.laplacian), -1)  # f_B delta
+    if config.order >= 3 and config.strain:
+        for n, a_n in CONSISTENT.shape[3].legendre().items():  # s^(3) = sum a_n f_B^3 P_n
+            add_terms(on_b, 3, 4, strain, -STRAIN_TRANSLATION[n] * a_n)  # G_n a_n f_B^3 f_A E_zz; f_B^3 f_A = -f^4
+    return on_a, on_b
+
+
+@lru_cache(maxsize=None)
+def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
+    """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L.
+
+    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
+    (module docstring). ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
+    """
+    coefficients = variant_coefficients(config.variant)
+    faxen = FAXEN_SPHERE if config.faxen else 0
+    self_a: Monomials = {(0, 1, 0): Fraction(1)}
+    self_b: Monomials = {(0, 1, 0): Fraction(-1)}
+    if config.order >= 2:
+        self_b[(2, 3, 0)] = -coefficients.velocity2  # f_B^3 = -f^3
+    couplings = _paper_couplings if config.variant == "paper" else _consistent_couplings
+    on_a, on_b = couplings(config, faxen)
+    if config.far_field:
+        on_a, on_b = far_field(on_a, on_b)
+    return merge(self_a, on_a), merge(self_b, on_b)
+
+
+@lru_cache(maxsize=None)
+def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
+    """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.
+
+    Empty unless variant "consistent" with ``sliding``: B1 = eps (df_B/dt) u_theta^(1)/sin on r = 1.
+    """
+    if config.variant == "paper" or not config.sliding or config.order < 1:
+        return {}, {}
+    b1 = CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), 0)  # u_theta^(1)/sin at r = 1: 1/2
+    squirmer = axial_of(SQUIRMER_VR, SQUIRMER_VTH, -config.orientation)
+    on_a: Monomials = {}
+    add_terms(on_a, 1, 1, squirmer.value, -b1)  # df_B/dt = -df/dt
+    add_terms(on_a, 1, 1, squirmer.laplacian, -b1 * (FAXEN_SPHERE if config.faxen else 0))
+    if config.far_field:
+        (on_a,) = far_field(on_a)
+    return merge(on_a, {}), {(1, 1, 0): -b1 * SQUIRMER_TRANSLATION}
+
+
+def sliding_shift_monomials(config: SwimmerConfig) -> Monomials:
+    """Force actuation: the separation's O(eps) displacement by the sliding surface,
+    ``s int (U_B - U_A)_sliding dt``, as monomials ``{(1, 1, m): c}`` in ``f(t) - f(0)`` at fixed L (the
+    sliding terms are linear in df/dt). It survives the small-stroke limit (O(eps), in phase with f),
+    and through the pair mobility's slope ``g'(L)`` it drifts L at O(eps/L^2)."""
+    rate_a, rate_b = rate_monomials(config)
+    return merge(rate_b, {key: -c for key, c in rate_a.items()}, config.orientation)
+
+
+def evaluate_monomials(table: Monomials, f, separation, eps):
+    """``sum c eps^n f^k L^m`` (arrays broadcast), as ``f^(k - n) (eps f)^n L^m``: every velocity term has
+    ``k >= n`` (it is f times a function of eps f), so eps = 0 with a large f gives no 0 * inf."""
+    shape = jnp.broadcast_shapes(jnp.shape(f), jnp.shape(separation), jnp.shape(eps))
+    out = jnp.zeros(shape, dtype=jnp.result_type(f, separation, eps, float))
+    s = eps * f
+    for (n, k, m), c in sorted(table.items()):
+        if c:
+            out = out + float(c) * f ** (k - n) * s**n * separation**m
+    return out
+
+
+def sphere_velocities(f, separation, eps, config: SwimmerConfig, rate=0.0):
+    """Axial velocities ``(U_A, U_B)`` (units of U_ch) for force density ``f = f_A = -f_B`` and its time
+    derivative ``rate`` at separation L (arrays, broadcast; ``rate`` only matters with sliding in variant
+    "consistent")."""
+    table_a, table_b = velocity_monomials(config)
+    rate_a, rate_b = rate_monomials(config)
+    u_a = evaluate_monomials(table_a, f, separation, eps) + evaluate_monomials(rate_a, rate, separation, eps)
+    u_b = evaluate_monomials(table_b, f, separation, eps) + evaluate_monomials(rate_b, rate, separation, eps)
+    return u_a, u_b

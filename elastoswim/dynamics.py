@@ -1,0 +1,209 @@
+"""The swimmer's dynamics: actuation, the ODE of the sphere positions (diffrax), its forward sensitivities,
+and ``simulate``.
+
+The ODE runs in units of the period, ``tau = t/T``, for the state ``Y = (midpoint, L - L0)/T``: the stroke
+(~1/nu) and the drift per cycle are then O(1) whatever nu, so rtol and atol mean the same at every
+frequency. Contact (``L <= 2``) is a diffrax event checked at the end of every step.
+"""
+
+from __future__ import annotations
+
+import diffrax
+import equinox as eqx
+import jax
+import jax.flatten_util
+import jax.numpy as jnp
+
+from ._validate import readable, require_float64
+from .couplings import sphere_velocities
+from .params import CONTACT, SwimmerConfig, SwimmerParams, leaf_at, params_leaf
+
+SOLVERS = {
+    "tsit5": diffrax.Tsit5,
+    "dopri5": diffrax.Dopri5,
+    "dopri8": diffrax.Dopri8,
+    "heun": diffrax.Heun,
+    "kvaerno5": diffrax.Kvaerno5,
+}
+ADJOINTS = {
+    "recursive": diffrax.RecursiveCheckpointAdjoint,  # reverse mode, the recommended default
+    "forward": diffrax.ForwardMode,  # forward mode: jvp / jacfwd, cheaper for a few parameters
+    "direct": diffrax.DirectAdjoint,  # both modes and higher derivatives, at a memory cost
+}
+
+
+class Trajectory(eqx.Module):
+    """An ODE run. ``ts`` (N,); ``z_a``, ``z_b`` (N,) absolute positions (A starts at 0);
+    ``separation`` (N,) = L(t); ``cycle_displacement`` (cycles,) net midpoint displacement of each period;
+    ``cycle_separation_change`` (cycles,) change of L over each period (force actuation drifts)."""
+
+    ts: jax.Array
+    z_a: jax.Array
+    z_b: jax.Array
+    separation: jax.Array
+    cycle_displacement: jax.Array
+    cycle_separation_change: jax.Array
+
+
+# Newton steps for the internal force of length actuation; the residual is a polynomial of degree
+# <= 4 in f and the start f = profile is O(1/L) from the root: six steps reach round-off.
+NEWTON_STEPS = 6
+
+
+def prescribed_separation(t, rest, forcing, config: SwimmerConfig):
+    """Length actuation: ``L(t) = L - 2 s int_0^t f``, the stroke force actuation has at leading order."""
+    return rest - 2 * config.orientation * forcing.integral(t)
+
+
+def internal_force(profile, separation, eps, config: SwimmerConfig):
+    """The force density ``f_A = -f_B`` that makes ``s (U_B - U_A) = -2 s profile`` at separation L
+    (the stroke rate of length actuation; the sliding term is left out)."""
+    target = -2 * config.orientation * profile
+
+    def residual(f):
+        u_a, u_b = sphere_velocities(f, separation, eps, config)
+        return config.orientation * (u_b - u_a) - target
+
+    def newton(_, f):
+        return f - residual(f) / jax.grad(residual)(f)
+
+    return jax.lax.fori_loop(0, NEWTON_STEPS, newton, profile)
+
+
+def length_actuation_force(t, rest, eps, forcing, config: SwimmerConfig, stroke: bool = True):
+    """``(f, df/dt)`` of length actuation at time t; ``stroke=False`` holds the separation at L (the
+    small-stroke limit). ``df/dt`` (used only by the O(eps) sliding term) is the time derivative of the
+    force solved without sliding, so the length constraint holds to O(eps^2 nu)."""
+
+    def force(t):
+        separation = prescribed_separation(t, rest, forcing, config) if stroke else rest
+        return internal_force(forcing(t), separation, eps, config)
+
+    return jax.jvp(force, (t,), (jnp.ones_like(t),))
+
+
+def driving_force(t, params: SwimmerParams, config: SwimmerConfig, stroke: bool = True):
+    """``(f, df/dt)`` at time t: the prescribed profile under force actuation, the solved internal force
+    under length actuation (``stroke=False``: solved at the fixed L, the small-stroke limit)."""
+    if config.actuation == "force":
+        return params.forcing(t), params.forcing.derivative(t)
+    return length_actuation_force(t, params.L, params.eps, params.forcing, config, stroke)
+
+
+def _scaled_rhs(params: SwimmerParams, config: SwimmerConfig):
+    """The ODE in units of the period, ``tau = t/T``, for the state ``Y = (midpoint, L - L0)/T``:
+    the stroke (~1/nu) and the drift per cycle are then O(1) whatever nu, so rtol and atol mean the
+    same at every frequency, and ``Ubar = Y_0(cycles)/cycles``."""
+    eps, rest, forcing = params.eps, params.L, params.forcing
+    s, period = config.orientation, forcing.period
+
+    def rhs(tau, state):
+        t, y = tau * period, state * period
+        f, rate = driving_force(t, params, config)
+        if config.actuation == "force":
+            u_a, u_b = sphere_velocities(f, rest + y[1], eps, config, rate)
+            stroke_rate = s * (u_b - u_a)
+        else:
+            u_a, u_b = sphere_velocities(f, prescribed_separation(t, rest, forcing, config), eps, config, rate)
+            stroke_rate = -2 * s * forcing(t)
+        # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
+        # error control acts on the drift itself, not on the stroke.
+        return jnp.stack([(u_a + u_b) / 2, stroke_rate])
+
+    return rhs
+
+
+def _integrate(rhs, state0, separation, config: SwimmerConfig, saveat, norm=None):
+    """diffrax over ``[0, cycles]`` (units of the period), stopped by an event at contact
+    (``separation(state) <= 2``, checked at the end of every step: a dip inside one step that recovers
+    before its end is not seen); errors for contact and for a failed solve. Returns the solution's ys."""
+    if config.step == "adaptive":
+        controller = diffrax.PIDController(rtol=config.rtol, atol=config.atol, **({} if norm is None else {"norm": norm}))
+        dt0 = 1 / 64
+    else:
+        controller, dt0 = diffrax.ConstantStepSize(), 1 / config.steps_per_cycle
+    solution = diffrax.diffeqsolve(
+        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)), SOLVERS[config.solver](), 0.0, float(config.cycles),
+        dt0, state0, saveat=saveat, stepsize_controller=controller, max_steps=config.max_steps,
+        adjoint=ADJOINTS[config.adjoint](), event=diffrax.Event(lambda tau, state, args, **kw: separation(state) - CONTACT),
+        throw=False,
+    )
+    ys = eqx.error_if(solution.ys, solution.result == diffrax.RESULTS.event_occurred,
+                      "the stroke brings the spheres into contact (L(t) <= 2): increase L or nu, or lower the amplitude")
+    return eqx.error_if(
+        ys, (solution.result != diffrax.RESULTS.successful) & (solution.result != diffrax.RESULTS.event_occurred),
+        f"the ODE solver failed (most often: it exhausted its step budget, max_steps={config.max_steps}); "
+        "raise SwimmerConfig.max_steps, loosen rtol/atol, or use fewer cycles",
+    )
+
+
+def solve_cycles(params: SwimmerParams, config: SwimmerConfig, trajectory: bool = True):
+    """``(ts, ys)``: saved at ``saves_per_cycle`` points per period, or (``trajectory=False``) at the ends only."""
+    rest, forcing, period = params.L, params.forcing, params.forcing.period
+    taus = jnp.linspace(0.0, config.cycles, config.cycles * config.saves_per_cycle + 1)
+    saveat = diffrax.SaveAt(ts=taus) if trajectory else diffrax.SaveAt(t0=True, t1=True)
+    ys = period * _integrate(_scaled_rhs(params, config), jnp.zeros(2, dtype=params.eps.dtype),
+                             lambda state: rest + state[1] * period, config, saveat)
+    ts = taus * period if trajectory else jnp.array([0.0, config.cycles]) * period
+    if config.actuation == "length" and trajectory:  # the prescribed stroke, exactly periodic
+        ys = ys.at[:, 1].set(jax.vmap(lambda t: prescribed_separation(t, rest, forcing, config))(ts) - rest)
+    return ts, ys
+
+
+def mean_velocity_sensitivities(params: SwimmerParams, config: SwimmerConfig, paths: tuple[str, ...]):
+    """``(Ubar, {path: dUbar/dleaf})`` of the ODE in one solve of the forward sensitivity equations
+    ``dS/dtau = (d rhs/dY) S + d rhs/dtheta`` beside the state, one column per entry of the leaves.
+
+    The steps are chosen by the state alone (the controller's norm ignores S), as diffrax's
+    ``ForwardMode`` does by stop-gradient, so the result is the same derivative of the same discrete
+    solution; it costs one solve of a wider state instead of a jvp through the solver's machinery.
+    """
+    leaves = [params_leaf(params, path) for path in paths]
+    flat, unravel = jax.flatten_util.ravel_pytree(leaves)
+
+    def rhs_of(tau, state, theta):
+        p = eqx.tree_at(lambda q: [leaf_at(q, path) for path in paths], params, unravel(theta))
+        return _scaled_rhs(p, config)(tau, state)
+
+    basis = jnp.eye(flat.size, dtype=flat.dtype)
+    k = flat.size
+
+    # One flat vector z = (state, dstate/dtheta_1, ...): diffrax's per-step cost grows with the number
+    # of arrays and dimensions, and a Python loop of jvps (the primal shared by XLA) beats a vmap here.
+    def rhs(tau, z):
+        columns = []
+        for i in range(k):
+            primal, tangent = jax.jvp(lambda y, th: rhs_of(tau, y, th), (z[:2], flat), (z[2 + 2 * i:4 + 2 * i], basis[i]))
+            columns.append(tangent)
+        return jnp.concatenate([primal, *columns])
+
+    period = params.forcing.period
+    z0 = jnp.zeros(2 * (1 + k), dtype=flat.dtype)
+    zs = _integrate(rhs, z0, lambda z: params.L + z[1] * period, config, diffrax.SaveAt(t1=True),
+                    norm=lambda error: jnp.sqrt(jnp.mean(error[:2] ** 2)))  # rms over the state only
+    end = zs[-1].reshape(1 + k, 2) / config.cycles  # Ubar = Y_0(cycles)/cycles, and so its derivatives
+    return end[0, 0], dict(zip(paths, unravel(end[1:, 0])))
+
+
+@readable
+def simulate(params: SwimmerParams, config: SwimmerConfig = SwimmerConfig()) -> Trajectory:
+    """Integrate the sphere positions over ``config.cycles`` forcing periods from rest separation L."""
+    require_float64(params.eps, params.L, *jax.tree.leaves(params.forcing), where="simulate")
+    return _simulate(params, config)
+
+
+@eqx.filter_jit
+def _simulate(params: SwimmerParams, config: SwimmerConfig) -> Trajectory:
+    ts, ys = solve_cycles(params.validate(), config)
+    ys = params.guard(ys)
+    midpoint, separation = ys[:, 0], params.L + ys[:, 1]
+    s = config.orientation
+    ends = slice(None, None, config.saves_per_cycle)
+    return Trajectory(
+        ts=ts,
+        z_a=midpoint - s * separation / 2 + s * params.L / 2,
+        z_b=midpoint + s * separation / 2 + s * params.L / 2,
+        separation=separation,
+        cycle_displacement=jnp.diff(midpoint[ends]),
+        cycle_separation_change=jnp.diff(separation[ends]),
+    )
