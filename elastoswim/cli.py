@@ -15,7 +15,6 @@ import sys
 import time
 from pathlib import Path
 
-EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
 # The methods of elastoswim.METHODS (not imported here: the parser must work before jax starts).
 METHOD_CHOICES = ("closed", "quadrature", "stroke", "ode")
 
@@ -195,26 +194,33 @@ def _optimise(args) -> int:
 
 
 def _reproduce(args) -> int:
+    import importlib.util
+
     from ._progress import Progress
+    from .figures import FIGURES
     from .report import write_report
 
+    if importlib.util.find_spec("matplotlib") is None:
+        print("elastoswim reproduce: error: the figures need matplotlib: pip install 'elastoswim[plot]'",
+              file=sys.stderr)
+        return 2
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
-    scripts = sorted(p for p in EXPERIMENTS.glob("*.py") if not p.name.startswith("_"))
     timings = {}
-    with Progress(len(scripts), label="reproduce", unit="experiments") as bar:
-        for i, script in enumerate(scripts, 1):
-            print(f"[{i}/{len(scripts)}] {script.stem} ...", flush=True)
-            command = [sys.executable, str(script), "--out", str(out)] + (["--quick"] if args.quick else [])
+    with Progress(len(FIGURES), label="reproduce", unit="figures") as bar:
+        for i, name in enumerate(FIGURES, 1):
+            print(f"[{i}/{len(FIGURES)}] {name} ...", flush=True)
+            command = [sys.executable, "-m", f"elastoswim.figures.{name}", "--out", str(out)]
             begin = time.perf_counter()
-            result = subprocess.run(command, capture_output=True, text=True)
-            timings[script.stem] = time.perf_counter() - begin
-            if result.returncode:
+            result = subprocess.run(command + (["--quick"] if args.quick else []), capture_output=True, text=True)
+            timings[name] = time.perf_counter() - begin
+            if result.returncode or not (out / f"{name}.png").exists():
                 bar.close()
-                print(result.stderr[-2000:], file=sys.stderr)
+                print(f"elastoswim reproduce: figure {name!r} failed:\n{result.stderr[-2000:]}", file=sys.stderr)
                 return 1
             bar.update(i)
-    report = write_report(out, timings, args.quick, {p.stem: p for p in scripts})
+    sources = {name: Path(importlib.util.find_spec(f"elastoswim.figures.{name}").origin) for name in FIGURES}
+    report = write_report(out, timings, args.quick, sources)
     print(f"wrote {report}")
     return 0
 

@@ -1,5 +1,6 @@
-"""``elastoswim reproduce --quick`` runs every experiment and writes the report: each figure exists, the
-report embeds every figure and its table's numbers are the library's."""
+"""``elastoswim reproduce --quick`` runs every figure and writes the report: each figure exists, the
+report embeds every figure and its table's numbers are the library's; every script of ``experiments/``
+launches its figure."""
 
 from __future__ import annotations
 
@@ -9,9 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-EXPERIMENTS = sorted(p for p in (Path(__file__).parents[1] / "experiments").glob("*.py") if not p.name.startswith("_"))
-# Each experiment writes the PNG named after its script.
-FIGURES = {p.stem: f"{p.stem}.png" for p in EXPERIMENTS}
+from elastoswim.figures import FIGURES as NAMES
+
+EXPERIMENTS = Path(__file__).parents[1] / "experiments"
+# Each figure writes the PNG named after its module.
+FIGURES = {name: f"{name}.png" for name in NAMES}
 
 
 @pytest.fixture(scope="module")
@@ -22,9 +25,13 @@ def report(tmp_path_factory, cli):
     return out
 
 
-@pytest.mark.parametrize("script", EXPERIMENTS, ids=lambda p: p.stem)
-def test_each_experiment_writes_its_figure(script, report):
-    png = report / FIGURES[script.stem]
+def test_every_figure_has_its_script_and_no_script_is_orphaned():
+    assert sorted(p.stem for p in EXPERIMENTS.glob("*.py")) == sorted(NAMES)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_figure_is_written(name, report):
+    png = report / FIGURES[name]
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
 
 
@@ -61,3 +68,13 @@ def test_the_reports_read_off_routes_are_independent_and_agree():
     np.testing.assert_allclose(report.shape3("consistent"), -1213 / 50160, rtol=1e-10)
     np.testing.assert_allclose(report.aspect2("consistent"), 111 / 152, rtol=1e-10)
     np.testing.assert_allclose(report.paper_faxen_coefficient(0.05), 31 / 228, rtol=1e-9)
+
+
+def test_a_script_of_experiments_draws_its_figure(tmp_path):
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, str(EXPERIMENTS / "deformed_shape.py"), "--quick", "--out", str(tmp_path)],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert (tmp_path / "deformed_shape.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

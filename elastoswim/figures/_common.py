@@ -1,4 +1,9 @@
-"""What every experiment script shares: its command line, x64, and where figures go."""
+"""What every figure shares: its command line, float64, and where figures go.
+
+Each figure module has ``main(argv)``; run it as a program (``python -m elastoswim.figures.<name>``, the
+scripts in ``experiments/``, or ``elastoswim reproduce``). Only a program switches x64 on for its own
+process (``run_as_program``); ``main`` called from a library session requires x64 and changes nothing.
+"""
 
 from __future__ import annotations
 
@@ -7,27 +12,30 @@ import os
 from functools import lru_cache
 from pathlib import Path
 
-# The experiments need float64 (see elastoswim._validate); a script, unlike the library, owns its
-# process and may switch it on, before JAX creates any array.
-os.environ.setdefault("JAX_ENABLE_X64", "1")
-os.environ.setdefault("MPLBACKEND", "Agg")
+import jax
+import jax.numpy as jnp
+import numpy as np
 
-import jax  # noqa: E402
-
-jax.config.update("jax_enable_x64", True)
-
-import jax.numpy as jnp  # noqa: E402
-import numpy as np  # noqa: E402
-
-import elastoswim as es  # noqa: E402
+import elastoswim as es
+from elastoswim._validate import require_float64
 
 
-def parse_args(description: str) -> argparse.Namespace:
+def run_as_program(main) -> None:
+    """``main()`` in a process of its own: float64 on before any array exists (and for the processes it
+    spawns, through the environment), and a non-interactive matplotlib backend."""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    os.environ["JAX_ENABLE_X64"] = "1"
+    jax.config.update("jax_enable_x64", True)
+    main()
+
+
+def parse_args(description: str, argv=None) -> argparse.Namespace:
     """``--quick`` (coarse, for the test suite) and ``--out DIR`` (created if missing)."""
+    require_float64(where="figures")
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--quick", action="store_true", help="coarse resolution, for the test suite")
     parser.add_argument("--out", type=Path, default=Path("out"), help="folder for the PNG files (default: out)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     return args
 
