@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 OUT ?= out
 
-.PHONY: test fuzz reproduce reproduce-quick derive clean
+.PHONY: test test-all fuzz reproduce reproduce-quick reference wheel-check derive clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -15,6 +15,10 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 test: $(STAMP)
+	$(BIN)/python -m pytest -q -n auto --dist loadfile -m "not slow"
+
+# Everything, the slow checks included (the finite-element reference's finer meshes).
+test-all: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadfile
 
 # Property-based tests at full size: over 10,000 examples (tests/test_fuzz.py, profile "fuzz" in conftest).
@@ -26,6 +30,14 @@ reproduce: $(STAMP)
 
 reproduce-quick: $(STAMP)
 	$(BIN)/elastoswim reproduce --quick --out $(OUT)
+
+# Regenerate the stored full-order table (elastoswim/reference/table.json): about 2 h on 2 free cores.
+reference: $(STAMP)
+	$(BIN)/python -m elastoswim.reference.table
+
+# The wheel as a user gets it, in a fresh venv, run from outside the checkout (CI runs it).
+wheel-check:
+	.ci/wheel-smoke
 
 derive: $(STAMP)
 	$(BIN)/python derivation/shape_modes.py

@@ -38,6 +38,7 @@ from .fields import solid_pressure as solid_pressure
 from .fields import solid_pressure_term as solid_pressure_term
 from .fields import surface_radius as surface_radius
 from .fields import surface_shape_term as surface_shape_term
+from .forcing import AbstractForcing as AbstractForcing
 from .forcing import Fourier as Fourier
 from .forcing import Periodic as Periodic
 from .forcing import Sinusoid as Sinusoid
@@ -53,3 +54,54 @@ from .params import SwimmerParams as SwimmerParams
 
 __version__ = "0.1.0"
 VARIANTS = tuple(constants.VARIANTS)
+
+__all__ = [
+    "__version__",
+    "AbstractForcing",
+    "aspect_ratio",
+    "choose_method",
+    "constants",
+    "Constraints",
+    "DesignResult",
+    "DriftWarning",
+    "ExpansionWarning",
+    "faxen",
+    "faxen_deformed",
+    "faxen_paper_elastic",
+    "faxen_rigid",
+    "FirstReflectionWarning",
+    "Float64Required",
+    "fluid_pressure",
+    "fluid_pressure_term",
+    "fluid_velocity",
+    "fluid_velocity_term",
+    "Fourier",
+    "grid_params",
+    "laplacian",
+    "mean_rates",
+    "mean_velocity",
+    "mean_velocity_grad",
+    "MeanRates",
+    "MethodChoice",
+    "METHODS",
+    "ModelError",
+    "ModelWarning",
+    "optimise_forcing",
+    "Periodic",
+    "rigid_pair",
+    "simulate",
+    "Sinusoid",
+    "solid_displacement",
+    "solid_displacement_term",
+    "solid_pressure",
+    "solid_pressure_term",
+    "sphere_velocities",
+    "sphere_velocity",
+    "surface_radius",
+    "surface_shape_term",
+    "sweep",
+    "SwimmerConfig",
+    "SwimmerParams",
+    "Trajectory",
+    "VARIANTS",
+]

@@ -13,6 +13,7 @@ import os
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 # The methods of elastoswim.METHODS (not imported here: the parser must work before jax starts).
@@ -170,9 +171,11 @@ def _optimise(args) -> int:
         config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
         result = es.optimise_forcing(params, args.objective, config=config, constraints=es.Constraints(f_max=args.f_max),
                                      steps=steps, odd_harmonics_only=args.odd_only, progress=not args.json)
-        best = float(es.mean_velocity(result.params, "closed", result.config))
-        sinusoid = float(es.mean_velocity(es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu, args.f_max)),
-                                          "closed", result.config))
+        with warnings.catch_warnings():  # the comparison with the sinusoid is ours, not the user's call
+            warnings.simplefilter("ignore", es.DriftWarning)
+            best = float(es.mean_velocity(result.params, "closed", result.config))
+            sinusoid = float(es.mean_velocity(es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu, args.f_max)),
+                                              "closed", result.config))
     except (ValueError, TypeError) as error:
         return _fail("optimise", error)
     output = {

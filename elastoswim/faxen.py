@@ -9,6 +9,9 @@ a sphere deformed into ``r = 1 + delta P2`` (docs/physics.md section 2).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
+from jaxtyping import Array, ArrayLike, Float
 import jax
 import jax.numpy as jnp
 
@@ -21,7 +24,7 @@ def second_derivative(u, x0, direction):
     return jax.jvp(first, (x0,), (direction,))[1]
 
 
-def laplacian(u, x0):
+def laplacian(u: Callable, x0: Float[ArrayLike, "3"]) -> Float[Array, "3"]:
     """Laplacian of a vector field ``u: (3,) -> (3,)`` at a point x0 of shape (3,)."""
     axes = jnp.eye(3, dtype=jnp.result_type(x0))
     return sum(second_derivative(u, x0, axes[i]) for i in range(3))
@@ -35,7 +38,7 @@ def _point(x0, where):
 
 
 @readable
-def faxen(u, x0, coeff):
+def faxen(u: Callable, x0: Float[ArrayLike, "3"], coeff: Float[ArrayLike, ""]) -> Float[Array, "3"]:
     """``u(x0) + coeff * Lap u(x0)`` for an ambient flow ``u`` at a sphere centre x0 (shape (3,))."""
     x0, coeff = _point(x0, "faxen"), as_real(coeff, "faxen")
     out = u(x0) + coeff * laplacian(u, x0)
@@ -43,13 +46,14 @@ def faxen(u, x0, coeff):
 
 
 @readable
-def faxen_rigid(u, x0):
+def faxen_rigid(u: Callable, x0: Float[ArrayLike, "3"]) -> Float[Array, "3"]:
     """Velocity of a force-free rigid unit sphere at x0 in the ambient flow u: Faxen's law, c = 1/6."""
     return faxen(u, x0, float(FAXEN_SPHERE))
 
 
 @readable
-def faxen_paper_elastic(u, x0, f_b, eps):
+def faxen_paper_elastic(u: Callable, x0: Float[ArrayLike, "3"], f_b: Float[ArrayLike, ""],
+                        eps: Float[ArrayLike, ""]) -> Float[Array, "3"]:
     """The paper's Faxen operator of the elastic sphere B, ``c = 1/6 + (31/228) eps^2 f_B^2``.
 
     Variant "paper" (section 3), with the f_B^2 that the O(eps^2) shape carries (docs/physics.md section 2).
@@ -61,7 +65,7 @@ def faxen_paper_elastic(u, x0, f_b, eps):
 
 
 @readable
-def faxen_deformed(u, x0, delta):
+def faxen_deformed(u: Callable, x0: Float[ArrayLike, "3"], delta: Float[ArrayLike, ""]) -> Float[Array, ""]:
     """Axial velocity of a force-free sphere ``r = 1 + delta P2`` at x0 in an axisymmetric flow u.
 
     ``U_z = v_z + (1/6)(1 - delta) Lap v_z + (delta/2) d_zz v_z`` to O(delta) (docs/physics.md section 2);

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from jaxtyping import Array, ArrayLike, Float
 import jax.numpy as jnp
 
 from ._validate import (
@@ -19,7 +20,8 @@ from .fields.shape import surface_radius
 
 
 @readable
-def sphere_velocity(f, eps, *, variant: str = "paper", order: int = 3):
+def sphere_velocity(f: Float[ArrayLike, "*batch"], eps: Float[ArrayLike, "*batch"], *, variant: str = "paper",
+                    order: int = 3) -> Float[Array, "*batch"]:
     """Translational velocity ``U = f [1 + U_2 f^2 eps^2] + O(eps^4)`` along e_z (units of U_ch).
 
     ``U^(1) = U^(3) = 0`` (paper section 2; parity), so orders 2 and 3 give the same value.
@@ -38,7 +40,8 @@ def sphere_velocity(f, eps, *, variant: str = "paper", order: int = 3):
 
 
 @readable
-def aspect_ratio(f, eps, *, variant: str = "paper", order: int = 3):
+def aspect_ratio(f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *, variant: str = "paper",
+                 order: int = 3) -> Float[Array, ""]:
     """Axial length over equatorial diameter of the truncated shape ``r_s`` (dimensionless).
 
     Expanded, it is ``1 - (93/152) f^2 eps^2`` ("paper") or ``1 - (111/152) f^2 eps^2``

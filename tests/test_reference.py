@@ -1,12 +1,11 @@
 """The finite-element reference (elastoswim.reference) against exact and asymptotic results.
 
 Coarse meshes throughout; the whole file takes about a minute on 2 cores. The two ``slow`` tests (the
-P3 shape on a finer mesh, ~3 min; the far-field fit over three separations, ~2 min) run only with
-ELASTOSWIM_SLOW=1.
+P3 shape on a finer mesh, ~3 min; the far-field fit over three separations, ~2 min) run with
+``make test-all`` (``pytest -m slow``), not ``make test``.
 """
 
 import math
-import os
 
 import numpy as np
 import pytest
@@ -17,7 +16,7 @@ pytest.importorskip("gmsh")
 from elastoswim import constants, rigid_pair
 from elastoswim.reference import ConvergenceError, OddFit, PairModel, even_part, mean_velocity, solve_pair
 
-slow = pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="slow: set ELASTOSWIM_SLOW=1")
+slow = pytest.mark.slow  # minutes of coupled solves: `make test-all` runs them, `make test` skips them
 
 # Coarse meshes for the coupled solves: element size on the spheres (R0).
 COARSE = 0.2

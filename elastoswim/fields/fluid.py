@@ -9,6 +9,7 @@ the sign in ``p^(2)`` and the power ``r^-3`` in ``p^(3)``), which the tests chec
 
 from __future__ import annotations
 
+from jaxtyping import Array, ArrayLike, Float
 from functools import lru_cache
 
 import jax.numpy as jnp
@@ -64,7 +65,8 @@ def _prepare(x, f, where):
 
 
 @readable
-def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
+def fluid_velocity_term(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
+                        variant: str = "paper") -> Float[Array, "*points 3"]:
     """Order-n coefficient ``v^(n)`` of the fluid velocity (units of U_ch).
 
     x: points, shape (..., 3), |x| >= 1 (sphere radius R0 = 1). f: force density (scalar).
@@ -78,7 +80,8 @@ def fluid_velocity_term(x, f, n: int, *, variant: str = "paper"):
 
 
 @readable
-def fluid_pressure_term(x, f, n: int, *, variant: str = "paper"):
+def fluid_pressure_term(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
+                        variant: str = "paper") -> Float[Array, "*points"]:
     """Order-n coefficient ``p_f^(n)`` of the fluid pressure (units of eta_f U_ch / R0); shape (...)."""
     check_order(n)
     variant_coefficients(variant)
@@ -104,12 +107,14 @@ def _series(x, f, eps, order, variant, where, vector: bool):
 
 
 @readable
-def fluid_velocity(x, f, eps, *, variant: str = "paper", order: int = 3):
+def fluid_velocity(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
+                   variant: str = "paper", order: int = 3) -> Float[Array, "*points 3"]:
     """Fluid velocity ``sum_{n <= order} eps^n v^(n)(x)``; x shape (..., 3), returns (..., 3)."""
     return _series(x, f, eps, order, variant, "fluid_velocity", vector=True)
 
 
 @readable
-def fluid_pressure(x, f, eps, *, variant: str = "paper", order: int = 3):
+def fluid_pressure(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
+                   variant: str = "paper", order: int = 3) -> Float[Array, "*points"]:
     """Fluid pressure ``sum_{n <= order} eps^n p_f^(n)(x)``; x shape (..., 3), returns (...)."""
     return _series(x, f, eps, order, variant, "fluid_pressure", vector=False)

@@ -5,6 +5,7 @@ theta is the polar angle of the deformed (spatial) surface, measured from the fo
 
 from __future__ import annotations
 
+from jaxtyping import Array, ArrayLike, Float
 import jax.numpy as jnp
 
 from .. import _poly
@@ -19,7 +20,8 @@ def _prepare(theta, f, where):
 
 
 @readable
-def surface_shape_term(theta, f, n: int, *, variant: str = "paper"):
+def surface_shape_term(theta: Float[ArrayLike, "*angles"], f: Float[ArrayLike, ""], n: int, *,
+                       variant: str = "paper") -> Float[Array, "*angles"]:
     """Order-n shape coefficient ``s^(n)(theta)`` (units of R0); theta any shape, returns that shape."""
     check_order(n)
     shape = variant_coefficients(variant).shape
@@ -29,7 +31,8 @@ def surface_shape_term(theta, f, n: int, *, variant: str = "paper"):
 
 
 @readable
-def surface_radius(theta, f, eps, *, variant: str = "paper", order: int = 3):
+def surface_radius(theta: Float[ArrayLike, "*angles"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
+                   variant: str = "paper", order: int = 3) -> Float[Array, "*angles"]:
     """Deformed surface ``r_s(theta) = 1 + sum_{n <= order} eps^n s^(n)(theta)`` (units of R0)."""
     check_order(order)
     shape = variant_coefficients(variant).shape

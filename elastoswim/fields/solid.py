@@ -9,6 +9,7 @@ reference area with the fluid stress at the deformed point, centroid gauge ``int
 
 from __future__ import annotations
 
+from jaxtyping import Array, ArrayLike, Float
 from functools import lru_cache
 
 from .. import _poly
@@ -56,7 +57,8 @@ def _prepare(X, f, where):
 
 
 @readable
-def solid_displacement_term(X, f, n: int, *, variant: str = "paper"):
+def solid_displacement_term(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
+                            variant: str = "paper") -> Float[Array, "*points 3"]:
     """Order-n coefficient ``u^(n)`` of the displacement (units of R0) at material points X (..., 3)."""
     terms = _displacement_terms(variant, n)
     X, f, failures = _prepare(X, f, "solid_displacement_term")
@@ -65,7 +67,8 @@ def solid_displacement_term(X, f, n: int, *, variant: str = "paper"):
 
 
 @readable
-def solid_pressure_term(X, f, n: int, *, variant: str = "paper"):
+def solid_pressure_term(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
+                        variant: str = "paper") -> Float[Array, "*points"]:
     """Order-n coefficient ``p_s^(n)`` of the solid pressure (units of the shear modulus); shape (...)."""
     terms = _pressure_terms(variant, n)
     X, f, failures = _prepare(X, f, "solid_pressure_term")
@@ -89,12 +92,14 @@ def _series(X, f, eps, order, variant, where, vector: bool):
 
 
 @readable
-def solid_displacement(X, f, eps, *, variant: str = "paper", order: int = 3):
+def solid_displacement(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
+                       variant: str = "paper", order: int = 3) -> Float[Array, "*points 3"]:
     """Displacement ``sum_{1 <= n <= order} eps^n u^(n)(X)``; X shape (..., 3), returns (..., 3)."""
     return _series(X, f, eps, order, variant, "solid_displacement", vector=True)
 
 
 @readable
-def solid_pressure(X, f, eps, *, variant: str = "paper", order: int = 3):
+def solid_pressure(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
+                   variant: str = "paper", order: int = 3) -> Float[Array, "*points"]:
     """Solid pressure ``sum_{1 <= n <= order} eps^n p_s^(n)(X)``; X shape (..., 3), returns (...)."""
     return _series(X, f, eps, order, variant, "solid_pressure", vector=False)
