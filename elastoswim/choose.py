@@ -34,6 +34,9 @@ What the estimate does not cover, because the reference is the model itself: its
   2.3 % at L = 4, 9.5 % at L = 3; its effect on Ubar is of that relative order;
 - ``"eps expansion"``: the first neglected order, ``(eps max|f|)^(order + 1)`` relative (the estimate of
   ``ExpansionWarning``);
+- ``"full order"``: where the stored full-order table reaches (its separations, ``eps max|f|`` within its
+  loads), the variant's measured error against the full solution at fixed L (``full_order.model_error``):
+  the model's own error, all of it, as far as the quasi-static full problem goes;
 - the quasi-static solid (``nu eps << 1``) is assumed and not estimated.
 """
 
@@ -45,6 +48,7 @@ from dataclasses import dataclass, field
 import jax
 import jax.numpy as jnp
 
+from . import full_order
 from ._validate import ModelWarning
 from .cycle import METHODS, mean_velocity
 from .dynamics import prescribed_separation
@@ -175,8 +179,12 @@ def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
     forcing = params.forcing
     t = jnp.arange(256) * (forcing.period / 256)
     closest = float(jnp.min(jax.vmap(lambda t: prescribed_separation(t, params.L, forcing, config))(t)))
-    return {"first reflection": first_reflection_error_near(closest),
-            "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1)}
+    errors = {"first reflection": first_reflection_error_near(closest),
+              "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1)}
+    measured = full_order.model_error(config.variant, float(params.eps) * forcing.peak(), float(params.L))
+    if measured is not None:  # the full solution's verdict, where its table reaches
+        errors["full order"] = measured
+    return errors
 
 
 def _constant(steps: int) -> dict:

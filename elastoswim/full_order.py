@@ -24,9 +24,12 @@ from pathlib import Path
 import numpy as np
 
 TABLE = Path(__file__).parent / "reference" / "table.json"
-# Odd powers fitted to the midpoint's odd part in s (c1, c3, c5): the data reach s = 0.28, where the
-# s^5 term is ~1e-3 of the s term.
+# Odd powers fitted to the midpoint's odd part in s (c1, c3, c5): the data reach s ~ 0.2-0.24, where
+# the s^5 term is ~1e-3 of the s term.
 FIT_TERMS = 3
+# A mean over the cycle reaches eps |f| = eps: values up to this factor beyond the largest solved load are
+# extrapolated (with the last term's size as their error); farther, NaN.
+EXTRAPOLATION = 1.1
 
 
 @dataclass(frozen=True)
@@ -71,36 +74,53 @@ class FullOrderTable:
         mid = (self.A + self.B) / 2
         return (mid[:, m + 1:] - mid[:, m - 1::-1]) / 2
 
+    def reach(self) -> np.ndarray:
+        """The largest load solved at each L (n,): the fixed point converges more slowly as s grows, and
+        near contact (docs/reference.md)."""
+        solved = np.isfinite(self.midpoint_odd())
+        return np.array([self.loads[row].max() if row.any() else 0.0 for row in solved])
+
     def odd_parts(self, terms: int = FIT_TERMS) -> tuple[OddPart, ...]:
-        """One least-squares fit per L (module docstring)."""
-        design = self.loads[:, None] ** (2 * np.arange(terms) + 1)
+        """One least-squares fit per L over its solved loads (module docstring)."""
         out = []
         for i, values in enumerate(self.midpoint_odd()):
+            solved = np.isfinite(values)
+            loads, values = self.loads[solved], values[solved]
+            design = loads[:, None] ** (2 * np.arange(min(terms, loads.size)) + 1)
             coefficients = np.linalg.lstsq(design, values, rcond=None)[0]
             residual = float(np.max(np.abs(design @ coefficients - values)))
-            relative = max((mesh + far) / abs(np.interp(load, self.loads, values))
-                           for load, (mesh, far) in self.errors[i].items())
-            out.append(OddPart(float(self.L[i]), coefficients, residual, float(relative)))
+            bars = [(mesh + far) / abs(np.interp(load, loads, values))
+                    for load, (mesh, far) in self.errors[i].items() if np.isfinite(mesh + far)]
+            out.append(OddPart(float(self.L[i]), coefficients, residual, float(max(bars, default=np.nan))))
         return tuple(out)
 
     def mean_velocity(self, eps):
         """``(Ubar, error)`` of shape ``(n, len(eps))``: the full solution's cycle mean for the sinusoid at
-        each L, and its error bar (discretisation, fit and, for ``eps > max(loads)``, extrapolation)."""
+        each L, and its error bar (discretisation, fit, and up to ``EXTRAPOLATION`` beyond the largest
+        solved load, the last fitted term's size); NaN farther out, where the table does not reach."""
         eps = np.atleast_1d(np.asarray(eps, dtype=np.float64))
         values, errors = [], []
-        for part in self.odd_parts():
+        for part, reach in zip(self.odd_parts(), self.reach(), strict=True):
             value = part.mean_velocity(eps)
             last = part.coefficients[-1] * eps ** (2 * len(part.coefficients) - 1)  # the last term's size
-            beyond = np.where(eps > self.loads[-1], np.abs(last), 0.0)
-            errors.append(part.relative_error * np.abs(value) + part.residual * eps / 2 + beyond)
-            values.append(value)
+            beyond = np.where(eps > reach, np.abs(last), 0.0)
+            error = part.relative_error * np.abs(value) + part.residual * eps / 2 + beyond
+            out_of_reach = eps > EXTRAPOLATION * reach
+            values.append(np.where(out_of_reach, np.nan, value))
+            errors.append(np.where(out_of_reach, np.nan, error))
         return np.array(values), np.array(errors)
 
 
 def _entry_arrays(entry: dict, loads: list[float]):
+    """Per-entry arrays over ``s_signed``; NaN where a load was not solved (its fixed point failed, or a
+    larger load's did: the solves go up in s until one fails)."""
     solves = entry["solves"]
-    rows = [(-s, solves[repr(s)]["-"]) for s in reversed(loads)] + [(0.0, solves["0"])] + [
-        (s, solves[repr(s)]["+"]) for s in loads]
+    nan = dict(U_A=np.nan, U_B=np.nan, shape=[np.nan] * 5, seconds=np.nan)
+
+    def solve(s, sign):
+        return solves.get(repr(s), {}).get(sign, nan)
+
+    rows = [(-s, solve(s, "-")) for s in reversed(loads)] + [(0.0, solves["0"])] + [(s, solve(s, "+")) for s in loads]
     # U = f Uhat(eps f): at f = +1 Uhat = U; at f = -1 (s_signed = -s) Uhat = -U.
     sign = np.array([-1.0 if s < 0 else 1.0 for s, _ in rows])
     A = sign * np.array([r["U_A"] for _, r in rows])
@@ -111,6 +131,9 @@ def _entry_arrays(entry: dict, loads: list[float]):
 
 
 def _odd_even_part(solves: dict, load: float) -> float:
+    """``Uhat_mid,odd(load)`` of one set of solves (NaN if that load was not solved)."""
+    if "+" not in solves.get(repr(load), {}):
+        return np.nan
     plus, minus = solves[repr(load)]["+"], solves[repr(load)]["-"]
     return ((plus["U_A"] + plus["U_B"]) + (minus["U_A"] + minus["U_B"])) / 4
 
@@ -190,3 +213,34 @@ def compare(table: FullOrderTable | None = None, eps=EPS) -> Comparison:
                 models[(variant, method)] = np.array([[float(mean_velocity(
                     SwimmerParams(e, L, Sinusoid(COMPARISON_NU)), method, config)) for e in eps] for L in table.L])
     return Comparison(table.L, eps, full, error, models)
+
+
+@lru_cache(maxsize=1)
+def _default_comparison() -> Comparison:
+    return compare()
+
+
+def model_error(variant: str, eps: float, L: float) -> float | None:
+    """The relative error of ``variant`` (method "quadrature", fixed L) against the full solution at
+    ``(eps, L)``, interpolated in (log L, log eps) over the stored table; ``None`` outside it (L beyond
+    its separations, eps beyond its loads, or no table)."""
+    try:
+        comparison = _default_comparison()
+    except FileNotFoundError:
+        return None
+    errors = np.abs(comparison.relative(variant)) + comparison.error / np.abs(comparison.full)
+    order = np.argsort(comparison.L)
+    log_L, log_eps = np.log(comparison.L[order]), np.log(comparison.eps)
+    errors = errors[order]
+    if not (log_L[0] <= np.log(L) <= log_L[-1] and log_eps[0] <= np.log(max(eps, 1e-300)) <= log_eps[-1]):
+        return None
+    i = min(int(np.searchsorted(log_L, np.log(L), side="right")) - 1, log_L.size - 2)
+    j = min(int(np.searchsorted(log_eps, np.log(eps), side="right")) - 1, log_eps.size - 2)
+    u = (np.log(L) - log_L[i]) / (log_L[i + 1] - log_L[i])
+    v = (np.log(eps) - log_eps[j]) / (log_eps[j + 1] - log_eps[j])
+    corners = errors[i:i + 2, j:j + 2]
+    if not np.all(np.isfinite(corners)):
+        return None
+    value = (1 - u) * (1 - v) * corners[0, 0] + u * (1 - v) * corners[1, 0] + (1 - u) * v * corners[0, 1] \
+        + u * v * corners[1, 1]
+    return float(value)

@@ -124,6 +124,71 @@ def paper_table() -> list[dict]:
     return table
 
 
+def full_order_section() -> tuple[list[str], dict]:
+    """The verdict of the full-order table (``elastoswim.full_order``): markdown lines and their data."""
+    from .full_order import compare, load_table
+
+    table = load_table()
+    comparison = compare(table)
+    order = np.argsort(comparison.L)
+    lines = [
+        "## The full-order solution judges the variants",
+        "",
+        "Coupled finite-element solves of the whole quasi-static problem (`elastoswim.reference`,",
+        f"docs/reference.md; stored in `elastoswim/reference/table.json`, resolution {table.meta['resolution']},",
+        f"{table.meta['seconds'] / 3600:.1f} h to regenerate with `make reference`), against both variants at fixed L",
+        "(method `quadrature`, small stroke, force actuation; relative errors in parentheses). Cells beyond the",
+        "largest load the table solved at that L are left out.",
+        "",
+        "| L | eps | Ubar full (error) | consistent | consistent closed | paper |",
+        "|---|---|---|---|---|---|",
+    ]
+    for i in order:
+        for j, e in enumerate(comparison.eps):
+            full, error = comparison.full[i, j], comparison.error[i, j]
+            if not np.isfinite(full):
+                continue
+            cells = [f"{comparison.models[key][i, j]:.4g} ({comparison.models[key][i, j] / full - 1:+.1e})"
+                     for key in (("consistent", "quadrature"), ("consistent", "closed"), ("paper", "quadrature"))]
+            lines.append(f"| {comparison.L[i]:g} | {e:g} | {full:.5g} ({error:.1e}) | " + " | ".join(cells) + " |")
+    verdict = {}
+    for variant in ("consistent", "paper"):
+        for tolerance in (0.01, 0.1):
+            within = comparison.within(variant, tolerance) & np.isfinite(comparison.full)
+            verdict[f"{variant} within {tolerance:.0%}"] = [
+                (float(comparison.L[i]), float(comparison.eps[j])) for i, j in zip(*np.nonzero(within), strict=True)]
+    finite = np.isfinite(comparison.full)
+    consistent = np.abs(comparison.relative("consistent"))[finite]
+    paper = np.abs(comparison.relative("paper"))[finite]
+    lines += [
+        "",
+        f"**Verdict.** The full solution swims at O(eps/L^2), towards the elastic sphere: variant `consistent` is off by "
+        f"{consistent.min():.1e} to {consistent.max():.1e}, variant `paper` by {paper.min():.2f} to {paper.max():.2f} "
+        "(its O(eps^3/L^2) law misses the leading order). Where each variant is within 1 % and 10 % of the full "
+        "solution (its error bar counted against it), as (L, eps):",
+        "",
+    ]
+    for name, cells in verdict.items():
+        lines.append(f"- {name}: " + (", ".join(f"({L:g}, {e:g})" for L, e in cells) if cells else "nowhere"))
+    parts = table.odd_parts()
+    lines += ["", "The odd part of the midpoint velocity in s = eps f, `c1 s + c3 s^3 + c5 s^5`, per L "
+              "(the consistent model: `c1 L^2 -> 3/8`, `c3 L^2 -> 0`):", "",
+              "| L | c1 L^2 | c3 L^2 | largest load solved |", "|---|---|---|---|"]
+    for i in order:
+        lines.append(f"| {parts[i].L:g} | {parts[i].coefficients[0] * parts[i].L**2:.5f} | "
+                     f"{parts[i].coefficients[1] * parts[i].L**2:.4f} | {table.reach()[i]:g} |")
+    data = dict(L=comparison.L.tolist(), eps=comparison.eps.tolist(), full=comparison.full.tolist(),
+                error=comparison.error.tolist(),
+                models={f"{v} {m}": comparison.models[(v, m)].tolist() for v, m in comparison.models},
+                verdict=verdict, c1L2=[p.coefficients[0] * p.L**2 for p in parts],
+                c3L2=[p.coefficients[1] * p.L**2 for p in parts])
+    return lines, data
+
+
+def _json_number(value):
+    return None if value != value else float(value)  # NaN (not reached) as null
+
+
 def _fmt(value, exact=None) -> str:
     if value is None:
         return "-"
@@ -155,12 +220,14 @@ def write_report(out: Path, timings: dict, quick: bool, scripts: dict[str, Path]
         mark = " (reproduced)" if row["reproduced"] else ""
         lines.append(f"| {row['quantity']} | {_fmt(row['printed'], row['printed_exact'])} | {_fmt(row['paper'])}{mark} | "
                      f"{_fmt(row['consistent'])} | {row['verdict']} |")
-    lines += ["", "## Figures", ""]
+    full_lines, full_data = full_order_section()
+    lines += ["", *full_lines, "", "## Figures", ""]
     for name in figures:
         lines += [f"### {_caption(scripts.get(Path(name).stem), name)}", "", f"![{name}]({name})", ""]
     total = sum(timings.values())
     lines += ["", f"Generated in {total:.1f} s{' (quick mode)' if quick else ''}: "
               + ", ".join(f"{name} {seconds:.0f} s" for name, seconds in timings.items()) + "."]
     (out / "report.md").write_text("\n".join(lines) + "\n")
-    (out / "report.json").write_text(json.dumps({"table": table, "figures": figures, "timings": timings}, indent=1))
+    (out / "report.json").write_text(json.dumps({"table": table, "full_order": full_data, "figures": figures,
+                                                 "timings": timings}, indent=1, default=_json_number))
     return out / "report.md"

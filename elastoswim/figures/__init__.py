@@ -8,6 +8,7 @@ FIGURES = (
     "failure_map",
     "flow_field",
     "forcing_design",
+    "full_order",
     "mean_velocity_scaling",
     "trajectories",
     "variants",

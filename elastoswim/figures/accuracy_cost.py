@@ -251,13 +251,35 @@ def report(panels: dict) -> None:
             print(f"cheapest ODE with total error <= {target}: {text}")
 
 
+def against_the_full_solution(lengths) -> dict:
+    """``{(variant, L): (model error, full solution's own error, its ms per value)}`` at ``EPS`` from the stored
+    full-order table: each variant's fixed-L model (quadrature, small stroke) against the truth, and the cost
+    of the truth (the coupled solves of one odd-part fit, over the eps one fit serves: every eps at that L)."""
+    from elastoswim.full_order import compare, load_table
+
+    table = load_table()
+    comparison = compare(table, eps=(EPS,))
+    out = {}
+    for L in lengths:
+        matches = np.nonzero(np.isclose(table.L, L))[0]
+        if not matches.size or not np.isfinite(comparison.full[matches[0], 0]):
+            continue
+        i = matches[0]
+        ms = 1e3 * float(np.nansum(table.seconds[i]))
+        for variant in VARIANTS:
+            out[(variant, L)] = (float(abs(comparison.relative(variant)[i, 0])),
+                                 float(comparison.error[i, 0] / abs(comparison.full[i, 0])), ms)
+    return out
+
+
 def plot(panels: dict, overhead_ms: float, path) -> None:
     import matplotlib.pyplot as plt  # here, not at the top: the spawned worker never draws
 
     lengths = sorted({L for _, L in panels})
+    truth = against_the_full_solution(lengths)
     fig, axes = plt.subplots(len(lengths), len(VARIANTS), figsize=(6.4 * len(VARIANTS), 4.4 * len(lengths) + 1.1),
                              squeeze=False, sharex=True, sharey=True)
-    every = [p["ms"] for panel in panels.values() for p in panel["points"]] + [overhead_ms]
+    every = [p["ms"] for panel in panels.values() for p in panel["points"]] + [overhead_ms] + [t[2] for t in truth.values()]
     xlim = (min(every) / 1.6, max(every) * 1.6)
     handles = {}
     for (variant, L), panel in panels.items():
@@ -299,6 +321,13 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
                                                                          and error == 1.0 else "")
             ax.text(0.99, error, text, transform=ax.get_yaxis_transform(), fontsize=6.5, color=colour, ha="right",
                     va="top" if names[0] == "closed" else "bottom")
+        if (variant, L) in truth:
+            model_error, own_error, ms = truth[(variant, L)]
+            (h,) = ax.loglog([ms], [own_error], "kP", ms=9, label="full-order FEM solution: its cost and own error")
+            handles.setdefault(h.get_label(), h)
+            ax.axhline(model_error, color="k", ls="-.", lw=1.1, zorder=0)
+            ax.text(0.01, model_error, f"the model against the full solution (fixed L): {model_error:.2g}",
+                    transform=ax.get_yaxis_transform(), fontsize=6.5, ha="left", va="bottom")
         ax.axhspan(FLOOR / 3, panel["reference_check"], color="0.9", zorder=-1)
         ax.text(0.99, FLOOR, f"grey: below the reference's own convergence check ({panel['reference_check']:.0e})",
                 transform=ax.get_yaxis_transform(), fontsize=6.5, color="0.4", ha="right", va="center")

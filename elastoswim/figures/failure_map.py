@@ -7,7 +7,9 @@ Jeffery 1926; Maude 1961 / Brenner 1961): the model warns below L = 4.8, where t
 is raised); grey line: the first-reflection warning. (d) B's mobility ``U/f = 1 + U_2 (eps f)^2``: it changes sign at
 ``eps f = sqrt(-1/U_2)``; shaded where the expansion warning fires. (e) The ODE's numerical error over
 many cycles and (f) at high frequency, for explicit solvers at several rtol, against the exact
-length-actuated mean velocity (the "stroke" quadrature is that model's exact cycle mean).
+length-actuated mean velocity (the "stroke" quadrature is that model's exact cycle mean). (g), (h) Each
+variant against the full-order finite-element solution over (L, eps) at fixed L: where it is off by
+more than 1 % and 10 % (``elastoswim.full_order``; blank beyond the table's reach).
 """
 
 from __future__ import annotations
@@ -111,6 +113,30 @@ def ode_panels(ax_cycles, ax_nu, quick: bool) -> None:
     ax_nu.legend(fontsize=7)
 
 
+def full_order_panels(axes) -> None:
+    """(g), (h): |model / full - 1| of each variant over the stored table's (L, eps), with 1 % and 10 % lines."""
+    from matplotlib.colors import LogNorm
+
+    from elastoswim.full_order import compare
+
+    comparison = compare()
+    order = np.argsort(comparison.L)
+    L, eps = comparison.L[order], comparison.eps
+    for ax, variant, label in zip(axes, VARIANTS, "gh", strict=True):
+        error = (np.abs(comparison.relative(variant)) + comparison.error / np.abs(comparison.full))[order]
+        mesh = ax.pcolormesh(L, eps, np.ma.masked_invalid(error).T, norm=LogNorm(1e-4, 1.0), shading="nearest",
+                             cmap="magma_r")
+        if np.isfinite(error).sum() > 3:
+            lines = ax.contour(L, eps, np.ma.masked_invalid(error).T, levels=[0.01, 0.1], colors=["w", "k"])
+            ax.clabel(lines, fmt={0.01: "1 %", 0.1: "10 %"}, fontsize=7)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("L")
+        ax.set_ylabel(r"$\epsilon$")
+        ax.set_title(f"({label}) variant {variant} against the full solution", fontsize=9)
+        plt.colorbar(mesh, ax=ax, label="|model / full - 1| (+ the full solution's error bar)")
+
+
 def main(argv=None) -> None:
     args = parse_args(__doc__.splitlines()[0], argv)
     n = 8 if args.quick else 24
@@ -122,7 +148,7 @@ def main(argv=None) -> None:
     config = es.SwimmerConfig(solver="dopri8", rtol=1e-12, atol=1e-15)
     reference[feasible] = mean_velocity_batch("ode", EPS, L_grid[feasible], nu_grid[feasible], config)
 
-    fig, axes = plt.subplots(2, 3, figsize=(16, 9))
+    fig, axes = plt.subplots(3, 3, figsize=(16, 13.5))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", es.ExpansionWarning)
         reflection_panel(axes[0, 0])
@@ -132,6 +158,8 @@ def main(argv=None) -> None:
                   "(c) stroke quadrature vs ODE")
         expansion_panel(axes[1, 0])
         ode_panels(axes[1, 1], axes[1, 2], args.quick)
+        full_order_panels(axes[2, :2])
+    axes[2, 2].axis("off")
     fig.suptitle("Where each method fails (every failure region raises an error or a warning)")
     fig.tight_layout()
     save(fig, args.out / "failure_map.png")
