@@ -31,6 +31,7 @@ derive: $(STAMP)
 	$(BIN)/python derivation/shape_modes.py
 	$(BIN)/python derivation/interactions.py
 	$(BIN)/python derivation/elastic_sphere.py
+	$(BIN)/python derivation/strain_coupling.py
 
 clean:
 	rm -rf $(OUT) .pytest_cache

@@ -108,6 +108,18 @@ def spheroid_beta():
     return solution[beta]
 
 
+def strained_shape_stresslet(n: int = 2):
+    """``(K_0, K_n)``: a force-free rigid body ``r = 1 + a P_n`` held in the pure strain E has the far field
+    ``r^2 v_r -> (K_0 + K_n a) E (3 C^2 - 1)`` (domain perturbation, as ``interactions.strain_translation``).
+    ``K_0 = -5/4`` is the sphere's stresslet (Batchelor 1970); ``K_2`` is how B's P2 shape changes it."""
+    strain_r, strain_th = r * P(2, C), -sp.Rational(3, 2) * r * C
+    d_r, d_th, _ = solve_flow(lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False)
+    slope_r = sp.diff(strain_r + d_r, r).subs(r, 1)
+    slope_th = sp.diff(strain_th + d_th, r).subs(r, 1)
+    v_r, _, _ = solve_flow(lambda U: U * C - P(n, C) * slope_r, lambda U: -U - P(n, C) * slope_th, n + 5, True)
+    return interactions.stresslet(d_r), interactions.stresslet(v_r)
+
+
 # ----------------------------------------------------------------------------- second reflection
 
 
@@ -216,6 +228,32 @@ def solve_solid_strained(us, qs, fluids, order, degree):
     return u_n.subs(solution).applyfunc(linear_in_E), linear_in_E(q_n.subs(solution))
 
 
+def _scalar_laplacian(g):
+    """Axisymmetric Laplacian of ``g(r, C)``."""
+    return sp.diff(r**2 * sp.diff(g, r), r) / r**2 + sp.diff((1 - C**2) * sp.diff(g, C), C) / r**2
+
+
+def fast_pressure(v_r, v_th, top):
+    """``shape_modes.pressure`` in polynomial form: the decaying harmonic ``p = sum c_l r^-(l+1) P_l``
+    with ``grad p = Lap v``, both components written in r and C (``d/dtheta = -sin d/dC``,
+    ``v_theta = sin(theta) v_th``) and matched coefficient by coefficient."""
+    c = sp.symbols(f"c0:{top + 1}")
+    p = sum(c[l] * r ** (-(l + 1)) * P(l, C) for l in range(top + 1))
+    lap_r = _scalar_laplacian(v_r) - 2 * v_r / r**2 + 2 * sp.diff((1 - C**2) * v_th, C) / r**2
+    # theta component over sin: Lap v_theta - v_theta/(r^2 sin^2) + (2/r^2) d_theta v_r
+    # = sin [Lap g - 2 C g_C / r^2 - 2 g / r^2 - 2 (v_r)_C / r^2] for v_theta = sin g, g = v_th.
+    lap_t = _scalar_laplacian(v_th) - 2 * C * sp.diff(v_th, C) / r**2 - 2 * v_th / r**2 - 2 * sp.diff(v_r, C) / r**2
+    radial = sp.expand((sp.diff(p, r) - lap_r) * r ** (top + 4))
+    theta = sp.expand((-sp.diff(p, C) / r - lap_t) * r ** (top + 4))
+    equations = sp.Poly(radial, r, C).coeffs()
+    solution = sp.solve(equations, c, dict=True)
+    (solution,) = solution
+    p = p.subs(solution).subs({cl: 0 for cl in c})
+    assert sp.expand(radial.subs(solution).subs({cl: 0 for cl in c})) == 0
+    assert sp.expand(theta.subs(solution).subs({cl: 0 for cl in c})) == 0, "theta component of grad p = Lap v"
+    return sp.expand(p)
+
+
 def solve_fluid_strained(fluids, us, order):
     """``elastic_sphere.solve_fluid`` with fields linear in E: the order-n disturbance with
     ``v(X + u) = U e_z`` on |X| = 1 (v the total flow, the strain included) and no Stokeslet."""
@@ -227,7 +265,7 @@ def solve_fluid_strained(fluids, us, order):
     a_C, b_C = a.subs(z, C), b.subs(z, C)
     v_r, v_th, U = solve_flow(lambda U: U * C - (a_C + b_C * C), lambda U: -U + b_C, top, unknown_translation=True)
     v_r, v_th, U = linear_in_E(v_r), linear_in_E(v_th), linear_in_E(U)
-    return es.Fluid.from_spherical(v_r, v_th, linear_in_E(pressure(v_r, v_th, top)), U)
+    return es.Fluid.from_spherical(v_r, v_th, linear_in_E(fast_pressure(v_r, v_th, top)), U)
 
 
 def strained_base_flow():
@@ -235,7 +273,7 @@ def strained_base_flow():
     pure strain about its centre and the disturbance of the (force-free, not translating) sphere in it."""
     rigid = es.rigid_fluid()
     d_r, d_th, _ = solve_flow(lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False)
-    disturbance = es.Fluid.from_spherical(d_r, d_th, pressure(d_r, d_th, 4), 0)
+    disturbance = es.Fluid.from_spherical(d_r, d_th, fast_pressure(d_r, d_th, 4), 0)
     ambient = sp.Matrix([-x / 2, -y / 2, z])
     velocity = rigid.velocity + E * (ambient + disturbance.velocity)
     return es.Fluid(velocity, rigid.pressure + E * disturbance.pressure, sp.Integer(1))
@@ -243,8 +281,8 @@ def strained_base_flow():
 
 def strained_sphere(orders: int = 3, fluid_orders: int | None = None, log=print):
     """B alone (f = 1) in the ambient strain E, orders 1..orders of the solid, ``fluid_orders`` of the
-    fluid (default: the same). Returns the displacements, pressures, fluids and the spatial shapes about
-    the centroid (``elastic_sphere.surface_shape``), all linear in E."""
+    fluid (default: the same). Returns the displacements, pressures, fluids and the spatial shape about
+    the centroid (``shape_legendre``: ``{degree: [coefficient per order]}``), all linear in E."""
     fluid_orders = orders if fluid_orders is None else fluid_orders
     start = time.time()
     us, qs, fluids = [None], [None], [strained_base_flow()]
@@ -256,8 +294,41 @@ def strained_sphere(orders: int = 3, fluid_orders: int | None = None, log=print)
         if n <= fluid_orders:
             fluids.append(solve_fluid_strained(fluids, us, n))
             log(f"  fluid order {n}: U^({n}) = {fluids[n].translation} ({time.time() - start:.0f} s)")
-    shapes = [linear_in_E(s) for s in es.surface_shape(us, orders)]
-    return {"displacement": us, "pressure": qs, "fluid": fluids, "shape": shapes}
+    return {"displacement": us, "pressure": qs, "fluid": fluids, "shape": shape_legendre(us, orders)}
+
+
+def shape_legendre(us, order, degrees=(0, 1, 2, 3, 4)):
+    """Legendre coefficients of the spatial shape ``r_s(C_s) - 1`` per order, linear in E.
+
+    An independent route to ``elastic_sphere.surface_shape`` (no series inversion): the surface point
+    ``x = X + u(X) = a X + b e_z`` on |X| = 1 has ``r = |x|`` and ``C_s = (a z + b)/r``, both polynomials
+    in the material z at each order, and ``a_l = (2l + 1)/2 int (r - 1) P_l(C_s) (dC_s/dz) dz``.
+    """
+    e = sp.Symbol("e")
+
+    def truncate(expr):
+        expr = sp.expand(expr)
+        return linear_in_E(sum(expr.coeff(e, k) * e**k for k in range(order + 1)))
+
+    def on_sphere(poly):
+        return sp.expand(poly.subs(x, sp.sqrt(1 - z**2)))
+
+    a, b = sp.Integer(1), sp.Integer(0)
+    for k in range(1, order + 1):
+        alpha, beta = es.vector_on_plane(us[k])
+        a += e**k * on_sphere(alpha)
+        b += e**k * on_sphere(beta)
+    w = truncate(a**2 + 2 * a * b * z + b**2 - 1)
+    radius = truncate(1 + w / 2 - w**2 / 8 + w**3 / 16)
+    inverse = truncate(1 - w / 2 + 3 * w**2 / 8 - 5 * w**3 / 16)
+    cos_s = truncate((a * z + b) * inverse)
+    slope = truncate(sp.diff(cos_s, z))
+    out = {}
+    for l in degrees:
+        integrand = truncate((radius - 1) * truncate(P(l, cos_s)) * slope)
+        value = sp.expand(sp.Rational(2 * l + 1, 2) * sp.integrate(integrand, (z, -1, 1)))
+        out[l] = [sp.expand(value.coeff(e, k)) for k in range(order + 1)]
+    return out
 
 
 def self_stresslet(fluid):
@@ -267,56 +338,146 @@ def self_stresslet(fluid):
 
 # ----------------------------------------------------------------------------- assembly
 
+# A's strain at B per f (s = +1): E = d/dL (3/(2L)) = -(3/2)/L^2; B's P2 shape in it, delta_2 = (5/2) eps E.
+STRAIN_AT_B = sp.Rational(-3, 2)
 
-def c1_terms(first=None, reflected=None):
-    """``c1(L)`` through L^-5 from ``c1 = -d_2(L)/10``, ``delta_2 = s eps f d_2(L)``."""
+
+def c1_terms(first=None, reflected=None, strained_stresslet=None):
+    """``c1(L)`` through L^-6, as ``{power: coefficient}``.
+
+    ``U_A + U_B = f (M_AA - M_BB)``: at O(eps) B's mobility under its P2 shape, ``-f_B delta_2/5`` in
+    ``U_A + U_B``, gives ``c1 = -d_2(L)/10`` (``delta_2 = s eps f d_2``: the first reflection per f_A = f,
+    the reflection per f_B = -f); the second reflection gains ``M_AA - 1 = -2 (K_0 + K_2 delta_2) E / L^2``
+    (B's stresslet in A's strain, seen at A), whose part in delta_2 is O(eps/L^6). Nothing else reaches
+    L^-6 (``first`` must hold the first reflection through L^-6: ``ambient_deformation(5, 6)``, else the
+    L^-6 term stands for the stresslet part only; the first reflection has no P2 part at L^-5 or L^-6).
+    """
     first = first if first is not None else interactions.ambient_deformation()[0]
     reflected = reflected if reflected is not None else reflected_shape()[0]
-    # d_2 per eps f: the first reflection is per f_A = f, the reflection per f_B = -f.
+    K2 = strained_shape_stresslet(2)[1] if strained_stresslet is None else strained_stresslet
     d2 = sp.expand(first.get(2, 0) - reflected.get(2, 0))
-    return sp.expand(-d2 / 10), d2
+    lead = sp.limit(first[2] * L**2, L, sp.oo)  # -15/4
+    stresslet = -2 * K2 * lead * STRAIN_AT_B / 2 / L**6  # (1/2) of A's velocity, per eps f^2
+    c1 = sp.expand(-d2 / 10 + stresslet)
+    h = sp.Symbol("h")
+    series = sp.expand(c1.subs(L, 1 / h))
+    return {-k: series.coeff(h, k) for k in range(1, 7)}, d2
 
 
-def main(quick: bool = False):
+def a3_terms(strained=None, beta=None, stresslet3=None):
+    """``a_3 = lim L^2 c3`` and its parts: ``{name: coefficient}`` and the checks.
+
+    ``c3`` collects ``eps^3 f^4`` in ``U_mid``; at O(1/L^2) only A's strain E = -(3/2) f/L^2 at B enters.
+    B's velocity gains ``gamma_3 eps^3 f_B^3 E`` (``strained_sphere``), split into B's mobility change
+    through its shape (the P2 and P0 parts of the O(eps^3 E) shape, and the cross term of the O(delta^2)
+    mobility between B's own P2 shape and the one A's strain gives it) and the strain translation of
+    B's frozen O(eps^3) shape (``G_3 a_3``); A gains B's own O(eps^3) stresslet.
+    """
+    strained = strained if strained is not None else strained_sphere()
+    beta = beta if beta is not None else shape_mobility()[1]
+    gamma3 = sp.expand(strained["fluid"][3].translation).coeff(E, 1)
+    shape3 = {l: sp.expand(c[3]).coeff(E, 1) for l, c in strained["shape"].items()}
+    shape1 = {l: sp.expand(c[1]).coeff(E, 1) for l, c in strained["shape"].items()}
+    if stresslet3 is None:
+        stresslet3 = self_stresslet(strained["fluid"][3]).subs(E, 0)
+    # U_mid per eps^3 f^4 / L^2: (1/2) x gamma_n part x f_B^3 E = (1/2)(-1)(-3/2) = 3/4 per gamma.
+    per_gamma = -STRAIN_AT_B / 2
+    parts = {
+        "(ii) P2 shape of B prestressed by its own load, in A's strain: (1/5) a_2^(3)": per_gamma * shape3.get(2, 0) / 5,
+        "     its volume term: -a_0^(3)": -per_gamma * shape3.get(0, 0),
+        "(i) cross term of the O(delta^2) mobility: 2 beta delta_self delta_A": per_gamma * 2 * beta * SELF_SHAPE2 * shape1[2],
+        "(iii) B's frozen P3 shape translating in A's strain: G_3 a_3": per_gamma * interactions.strain_translation(3) * SELF_SHAPE3,
+        "(iii) B's own O(eps^3) stresslet at A": -stresslet3,  # v_z(A) = -2 K / L^2 per f_B^4 = f^4, halved
+    }
+    a3 = sum(parts.values())
+    checks = {
+        "U_B's strain response = mobility change + frozen-shape strain translation": sp.expand(
+            per_gamma * gamma3 - sum(v for k, v in parts.items() if "stresslet" not in k)) == 0,
+        "stresslet at A cancels the frozen-shape strain translation": sp.expand(
+            sum(v for k, v in parts.items() if k.startswith("(iii)"))) == 0,
+        "volume conserved: a_0^(3) = -(2/5) delta_self delta_A": sp.expand(
+            shape3.get(0, 0) + sp.Rational(2, 5) * SELF_SHAPE2 * shape1[2]) == 0,
+        "O(eps) strain shape (5/2) P2, U^(1) = E/2": shape1.get(2) == STRAIN_SHAPE1
+        and sp.expand(strained["fluid"][1].translation - E / 2) == 0,
+    }
+    return a3, parts, gamma3, checks
+
+
+def compare(strained: bool = True, computed: dict | None = None) -> list[str]:
+    """Differences between these derivations and ``elastoswim.constants`` (empty when they agree);
+    ``computed`` may hold results already derived (keys as in ``main``)."""
+    from elastoswim import constants
+
+    def fr(v):
+        return Fraction(str(sp.nsimplify(v)))
+
+    got = dict(computed or {})
+    if "mobility" not in got:
+        got["mobility"] = shape_mobility()
+    if "reflected" not in got:
+        got["reflected"] = reflected_shape()[0]
+    U1, beta = got["mobility"]
+    problems = []
+    if (fr(U1), fr(beta)) != (Fraction(1, 5), constants.MOBILITY_P2_SQUARED) or fr(spheroid_beta()) != constants.MOBILITY_P2_SQUARED:
+        problems.append(f"mobility of the P2 shape: {U1}, {beta}, spheroid {spheroid_beta()}")
+    stored = sum(sp.Rational(c.numerator, c.denominator) * L**m for m, c in constants.REFLECTED_SHAPE2.items())
+    if sp.expand(got["reflected"].get(2, 0) - stored) != 0:
+        problems.append(f"B's reflected P2 shape {got['reflected'].get(2)} differs from {stored}")
+    if fr(strained_shape_stresslet(2)[1]) != constants.STRAINED_STRESSLET_P2:
+        problems.append("stresslet of the strained P2 shape differs")
+    c1, _ = c1_terms(got.get("first"), got["reflected"])
+    if {m: fr(c) for m, c in c1.items() if c != 0} != {m: c for m, c in constants.SWIM_C1.items() if c}:
+        problems.append(f"c1 terms {c1} differ from {constants.SWIM_C1}")
+    if strained or "strained" in got:
+        a3, _, gamma3, checks = a3_terms(got.get("strained"), beta)
+        problems += [f"check failed: {name}" for name, ok in checks.items() if not ok]
+        if fr(a3) != constants.SWIM_A3 or fr(gamma3) != constants.STRAIN_RESPONSE3:
+            problems.append(f"a_3 = {a3}, gamma_3 = {gamma3} differ from the stored values")
+    return problems
+
+
+def main(quick: bool = False, degree5: bool = False):
     U1, U2 = shape_mobility()
-    beta = spheroid_beta()
-    print(f"mobility of r = 1 + delta P2: 1 + ({U1}) delta + ({U2}) delta^2 (domain perturbation);"
-          f" spheroid: beta = {beta}; volume-conserving beta_V = {U2 + sp.Rational(1, 5)}")
-    first, faxen = interactions.ambient_deformation()
+    print(f"mobility of r = 1 + delta P2: U = f (1 + ({U1}) delta + ({U2}) delta^2)   (domain perturbation)")
+    print(f"  the same from the spheroid's exact drag: beta = {spheroid_beta()};"
+          f" volume conserved (a_0 = -delta^2/5): beta_V = {U2 + sp.Rational(1, 5)}")
+    K0, K2 = strained_shape_stresslet(2)
+    print(f"stresslet of r = 1 + a P2 held force-free in the strain E: r^2 v_r -> ({K0} + ({K2}) a) E (3 C^2 - 1)")
+    first, _ = interactions.ambient_deformation(*((5, 6) if degree5 else ()))
     reflected, faxen_a = reflected_shape()
     print("B's O(eps) shape in A's flow, per eps f_A (first reflection):", first)
     print("B's O(eps) shape from its own flow reflected by A, per eps f_B:", reflected)
-    print("A's Faxen velocity in B's flow:", faxen_a)
-    c1, d2 = c1_terms(first, reflected)
-    print(f"c1(L) = -d_2/10 = {c1} + O(L^-6)   (d_2 = {d2})")
+    print("  (A's Faxen velocity in B's flow, a check:", faxen_a, ")")
+    c1, d2 = c1_terms(first, reflected, K2)
+    print("c1(L) = -d_2/10 - (45/8) K_2 / L^6 + O(L^-7):")
+    for m, c in sorted(c1.items(), reverse=True):
+        print(f"  L^{m}: {c}")
+    if not degree5:
+        print("  (the first reflection's P2 shape has no L^-5, L^-6 terms: run with --degree5 to see it)")
+    computed = {"mobility": (U1, U2), "reflected": reflected}
+    if not degree5:
+        computed["first"] = first
     if quick:
-        return
-    print("B in a pure strain E, exactly to O(eps^3):")
-    result = strained_sphere()
-    U = [fl.translation for fl in result["fluid"]]
-    shape = [es.legendre_coefficients(s) if s != 0 else {} for s in result["shape"]]
+        problems = compare(strained=False, computed=computed)
+        print("\n".join(problems) or "the stored constants agree")
+        return problems
+    print("B alone in a pure strain E (per f = 1), exactly to O(eps^3), linear in E:")
+    strained = strained_sphere()
     for n in range(1, 4):
-        print(f"  U^({n}) = {U[n]};  shape^({n}) = {shape[n]}")
-    gamma3 = sp.expand(U[3]).coeff(E, 1)
-    shape3 = {l: sp.expand(c).coeff(E, 1) for l, c in shape[3].items()}
-    stresslet3 = self_stresslet(result["fluid"][3]).subs(E, 0)
-    report(gamma3, shape3, stresslet3, U2)
-
-
-def report(gamma3, shape3, stresslet3, beta):
-    """a_3 = lim L^2 c3 and its parts, with the reciprocity check."""
-    mobility = shape3.get(2, 0) / 5 - shape3.get(0, 0) + 2 * beta * SELF_SHAPE2 * STRAIN_SHAPE1
-    frozen = interactions.strain_translation(3) * SELF_SHAPE3
-    print(f"gamma_3 = {gamma3}: mobility of the shape change {mobility} + frozen-shape strain translation {frozen}"
-          f" -> check {sp.simplify(gamma3 - mobility - frozen) == 0}")
-    # U_B gains gamma_3 eps^3 f_B^3 E = (3/2) gamma_3 eps^3 f^4 / L^2; A gains B's stresslet flow,
-    # r^2 v_r -> K (3 C^2 - 1) at C = -1: v_z(A) = -2 K f_B^4 eps^3 / L^2 = -2 K eps^3 f^4 / L^2.
-    u_a = -2 * stresslet3
-    a3 = sp.Rational(3, 4) * gamma3 + u_a / 2
-    print(f"self stresslet K^(3) = {stresslet3}; A's velocity {u_a} eps^3 f^4/L^2")
-    print(f"a_3 = (3/4) gamma_3 + (1/2) ({u_a}) = {a3} = {float(a3):.6f};"
-          f" (3/4) x mobility part = {sp.Rational(3, 4) * mobility}")
+        shape = {l: c[n] for l, c in strained["shape"].items() if c[n] != 0}
+        print(f"  U^({n}) = {strained['fluid'][n].translation};  shape^({n}) = {shape}")
+    a3, parts, gamma3, checks = a3_terms(strained, U2)
+    print(f"gamma_3 = {gamma3}; U_mid per eps^3 f^4 / L^2:")
+    for name, value in parts.items():
+        print(f"  {name}: {value} = {float(value):.6f}")
+    print(f"a_3 = lim L^2 c3 = {a3} = {float(a3):.6f}")
+    for name, ok in checks.items():
+        print(f"  check: {name}: {ok}")
+    computed["strained"] = strained
+    problems = compare(strained=True, computed=computed)
+    print("\n".join(problems) or "the stored constants agree")
+    return problems
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    sys.exit(1 if main(quick="--quick" in sys.argv, degree5="--degree5" in sys.argv) else 0)

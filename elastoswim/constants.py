@@ -204,3 +204,33 @@ PIOLA_RESIDUAL2_PAPER = Fr(15, 4)
 FAXEN_SPHERE = Fr(1, 6)
 FAXEN_P2_LAPLACIAN = -Fr(1, 6)
 FAXEN_P2_AXIAL = Fr(1, 2)
+
+# --------------------------------------------------------------------------------------------
+# Beyond the consistent model's couplings: the swimming speed at fixed L to higher order
+# (derivation/strain_coupling.py). Not used by the swimmer. With U_even(f) = f M_odd(eps f),
+# M_odd(s) = c1(L) s + c3(L) s^3 + ..., orientation s = +1, f_A = f = -f_B. B is quasi-static, a rigid
+# body of its current shape at each instant, so the pair's mobility matrix is symmetric and
+# U_A + U_B = f (M_AA - M_BB) = f (1 - mu_B[shape]) + O(f/L^4): below L^-4 every swimming term is B's
+# mobility changed through its shape, and B's stresslet at A cancels its strain translation for every
+# frozen shape (Lorentz reciprocity; Happel & Brenner 1965).
+# --------------------------------------------------------------------------------------------
+
+# Mobility of ``r = 1 + delta P2`` (spatial, about the centre) under a fixed force:
+# ``U = f (1 + delta/5 + MOBILITY_P2_SQUARED delta^2)``; domain perturbation at second order, and the
+# exact axial drag of a spheroid (Oberbeck 1876). With the volume kept (a_0 = -delta^2/5): -6/35.
+MOBILITY_P2_SQUARED = -Fr(13, 35)
+# B's O(eps) P2 shape from its own flow reflected by A (A's stresslet in B's strain):
+# ``delta_2 += s eps f_B sum_m c_m L^m`` (the first reflection, AMBIENT_SHAPE2, has no L^-5 or L^-6 term).
+REFLECTED_SHAPE2 = {-5: Fr(75, 4)}
+# A force-free rigid ``r = 1 + a P2`` held in the pure strain E: ``r^2 v_r -> (-5/4 + K a) E (3 C^2 - 1)``.
+STRAINED_STRESSLET_P2 = -Fr(15, 28)
+# c1(L) = sum c_m L^m: ``-d_2(L)/10`` (B's mobility f_B delta_2/5, delta_2 = s eps f d_2 with AMBIENT_SHAPE2
+# and REFLECTED_SHAPE2), plus at L^-6 ``-(45/8) STRAINED_STRESSLET_P2`` (A's self mobility through B's
+# stresslet in A's strain, changed by B's P2 shape); error O(L^-7). No L^-3 term.
+SWIM_C1 = {-2: Fr(3, 8), -3: Fr(0), -4: -Fr(21, 38), -5: Fr(15, 8), -6: Fr(675, 224)}
+# B alone in the pure strain E about its centroid: ``U_B = f_B (1 - (37/380)(eps f_B)^2) + E [eps f_B/2
+# + STRAIN_RESPONSE3 (eps f_B)^3 + O(eps^4)]`` (no (eps f_B)^2 term).
+STRAIN_RESPONSE3 = Fr(192019, 277970)
+# a_3 = lim L^2 c3(L) (c3 = a_3/L^2 + O(L^-4)): (3/4) x [STRAIN_RESPONSE3 - G_3 a_3], G_3 a_3 = (-3/7)(-1213/50160)
+# the frozen P3 shape's strain translation, which B's own O(eps^3) stresslet at A cancels.
+SWIM_A3 = Fr(82533, 161728)

@@ -39,3 +39,21 @@ def test_coupling_coefficients_are_regenerated():
 def test_elastic_sphere_and_ambient_deformation_are_regenerated():
     assert load("elastic_sphere").compare() == []
     assert load("interactions").compare(ambient=True) == []
+
+
+def test_mobility_of_a_p2_shape_from_the_spheroid_and_the_strained_stresslet():
+    """The exact spheroid drag gives the O(delta^2) mobility of ``r = 1 + delta P2`` (stored, and derived
+    by domain perturbation in the slow test), and a P2 shape's change of the stresslet in a strain."""
+    from fractions import Fraction
+
+    from elastoswim import constants
+
+    module = load("strain_coupling")
+    beta = module.spheroid_beta()
+    assert Fraction(str(beta)) == constants.MOBILITY_P2_SQUARED
+    assert tuple(Fraction(str(k)) for k in module.strained_shape_stresslet(2)) == (Fraction(-5, 4), constants.STRAINED_STRESSLET_P2)
+
+
+@pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="minutes of sympy: make derive")
+def test_swimming_coefficients_beyond_the_first_reflection_are_regenerated():
+    assert load("strain_coupling").compare() == []
