@@ -1,12 +1,13 @@
 """Beyond the consistent model's first reflection: exact coefficients of the swimming speed.
 
-Run ``python derivation/strain_coupling.py`` (about half an hour of sympy; ``--quick`` skips the
-O(eps^3) solid problem in a strain and prints the rest in a minute or two). Notation of
-``docs/physics.md``: ``U_even(f) = f M_odd(eps f)`` at fixed L, ``M_odd(s) = c1(L) s + c3(L) s^3 + ...``,
-orientation s = +1 (B ahead of A, at z = L), ``f_A = f = -f_B``.
+Run ``python derivation/strain_coupling.py`` (15-30 minutes of sympy, most of it B's O(eps^3) problem
+in a strain; ``--quick`` leaves that out; ``--degree5`` takes A's flow at B to degree 5, ~20 minutes
+more, to show that the first reflection has no P2 shape at L^-5, L^-6). Notation of ``docs/physics.md``:
+``U_even(f) = f M_odd(eps f)`` at fixed L, ``M_odd(s) = c1(L) s + c3(L) s^3 + ...``, orientation s = +1
+(B ahead of A, at z = L), ``f_A = f = -f_B``.
 
-The organising identity (Lorentz reciprocity; Happel & Brenner 1965, section 3.5). B is quasi-static:
-at each instant it is a rigid body of its current shape, so the pair obeys ``U_A = M_AA F_A + M_AB F_B``,
+The organising identity (Lorentz reciprocity; Happel & Brenner 1965). B is quasi-static: at each
+instant it is a rigid body of its current shape, so the pair obeys ``U_A = M_AA F_A + M_AB F_B``,
 ``U_B = M_BA F_A + M_BB F_B`` with the symmetric ``M_AB = M_BA`` of the two current shapes. With
 ``F_A = -F_B`` the cross terms cancel in ``U_A + U_B``:
 
@@ -15,18 +16,26 @@ at each instant it is a rigid body of its current shape, so the pair obeys ``U_A
 ``mu_B`` B's isolated mobility for its current shape (A's self mobility and B's change only by a second
 reflection, O(1/L^4)). So every O(1/L^2) and O(1/L^3) swimming term is B's mobility change through
 the L-dependence of its shape, and for every frozen shape the stresslet at A cancels B's translation
-in A's strain (the reciprocal pair K_n, G_n of ``interactions.py`` is one instance). The coefficients:
+in A's strain (the pair K_n, G_n of ``interactions.py`` is one instance, and so are B's P3, P4 shapes in
+A's flow). Results (``elastoswim.constants``, the block after the coupling coefficients):
+
+- ``c1 = (3/8) L^-2 + 0 L^-3 - (21/38) L^-4 + (15/8) L^-5 + (675/224) L^-6 + O(L^-7)``: the mobility
+  ``-d_2/10`` of B's P2 shape ``delta_2 = s eps f d_2(L)`` (first reflection through L^-4, exact; the
+  reflection of B's own flow by A, ``reflected_shape``, at L^-5) and, at L^-6, B's P2 shape changing its
+  stresslet in A's strain, seen at A (``strained_shape_stresslet``).
+- ``a_3 = lim L^2 c3 = 82533/161728 = 0.5103`` (``c3 = a_3/L^2 + O(L^-4)``), from B alone in a pure strain
+  (``strained_sphere``), split in ``a3_terms``.
+
+The pieces:
 
 - ``shape_mobility``: ``r = 1 + delta P2`` (spatial, about the centre) moves under a fixed force at
   ``f (1 + delta/5 + beta delta^2)``, ``beta = -13/35``, by domain perturbation at second order, and the
-  same from the exact drag of a spheroid (Oberbeck 1876; Happel & Brenner 1965, section 4.30). Volume
-  conserved (``a_0 = -delta^2/5``): ``beta_V = beta + 1/5 = -6/35``.
-- ``reflected_shape``: B's P2 shape from A's stresslet in B's own flow (second reflection), the first
-  O(eps/L^5) term of c1; with the first reflection's ``delta_2`` (``interactions.ambient_deformation``)
-  ``c1 = -d_2(L)/10 + O(L^-6)`` with ``delta_2 = s eps f d_2(L)``.
+  same from the exact drag of a spheroid (``spheroid_beta``; Oberbeck 1876). Volume conserved
+  (``a_0 = -delta^2/5``): ``beta_V = beta + 1/5 = -6/35``.
 - ``strained_sphere``: B alone, under its body force, in the ambient pure strain
   ``E (-x/2, -y/2, z)`` about its centroid, exactly in eps through O(eps^3), linear in E: its shape
-  and translation. A's strain at B is ``E = s f_A d/dL (3/(2L)) = -(3/2) f/L^2``.
+  and translation (the machinery of ``elastic_sphere.py`` with the strain in the fluid at every order).
+  A's strain at B is ``E = s f_A d/dL (3/(2L)) = -(3/2) f/L^2``.
 - ``self_stresslet``: the far field of B's own O(eps^3) flow (the paper's mechanism, at A).
 """
 
@@ -374,6 +383,7 @@ def a3_terms(strained=None, beta=None, stresslet3=None):
     B's frozen O(eps^3) shape (``G_3 a_3``); A gains B's own O(eps^3) stresslet.
     """
     strained = strained if strained is not None else strained_sphere()
+    a3_terms.last = strained
     beta = beta if beta is not None else shape_mobility()[1]
     gamma3 = sp.expand(strained["fluid"][3].translation).coeff(E, 1)
     shape3 = {l: sp.expand(c[3]).coeff(E, 1) for l, c in strained["shape"].items()}
@@ -433,7 +443,28 @@ def compare(strained: bool = True, computed: dict | None = None) -> list[str]:
         problems += [f"check failed: {name}" for name, ok in checks.items() if not ok]
         if fr(a3) != constants.SWIM_A3 or fr(gamma3) != constants.STRAIN_RESPONSE3:
             problems.append(f"a_3 = {a3}, gamma_3 = {gamma3} differ from the stored values")
+        shape = got.get("strained") or a3_terms.last
+        shape3 = {l: fr(sp.expand(c[3]).coeff(E, 1)) for l, c in shape["shape"].items()}
+        if {l: c for l, c in shape3.items() if c} != constants.STRAINED_SHAPE3:
+            problems.append(f"B's O(eps^3 E) shape {shape3} differs from the stored one")
     return problems
+
+
+# The finite-element reference's odd-part fits (docs/reference.md, resolution 0.05): L -> (c1 L^2, c3 L^2).
+REFERENCE_FITS = {4: (0.37738, 0.466), 6: (0.37023, 0.488), 10: (0.37162, 0.500)}
+
+
+def reference_comparison(c1, a3):
+    """Partial sums of ``L^2 c1`` (through each power) and ``a_3`` beside the reference's fits."""
+    lines = []
+    for separation, (c1_fem, c3_fem) in REFERENCE_FITS.items():
+        sums, total = [], 0.0
+        for m in sorted(c1, reverse=True):
+            total += float(c1[m]) * separation ** (m + 2)
+            sums.append(f"{total:.5f}")
+        lines.append(f"  L = {separation}: L^2 c1 through L^-2 .. L^-6: {', '.join(sums)}  (reference {c1_fem});"
+                     f" L^2 c3: a_3 = {float(a3):.4f}  (reference {c3_fem})")
+    return "\n".join(lines)
 
 
 def main(quick: bool = False, degree5: bool = False):
@@ -470,7 +501,9 @@ def main(quick: bool = False, degree5: bool = False):
     print(f"gamma_3 = {gamma3}; U_mid per eps^3 f^4 / L^2:")
     for name, value in parts.items():
         print(f"  {name}: {value} = {float(value):.6f}")
-    print(f"a_3 = lim L^2 c3 = {a3} = {float(a3):.6f}")
+    print(f"a_3 = lim L^2 c3 = {a3} = {float(a3):.6f}  (c3 = a_3/L^2 + O(L^-4): no L^-3 term)")
+    print("against the finite-element reference (its c3 L^2 still moves with L as O(L^-2)):")
+    print(reference_comparison(c1, a3))
     for name, ok in checks.items():
         print(f"  check: {name}: {ok}")
     computed["strained"] = strained

@@ -231,6 +231,12 @@ SWIM_C1 = {-2: Fr(3, 8), -3: Fr(0), -4: -Fr(21, 38), -5: Fr(15, 8), -6: Fr(675, 
 # B alone in the pure strain E about its centroid: ``U_B = f_B (1 - (37/380)(eps f_B)^2) + E [eps f_B/2
 # + STRAIN_RESPONSE3 (eps f_B)^3 + O(eps^4)]`` (no (eps f_B)^2 term).
 STRAIN_RESPONSE3 = Fr(192019, 277970)
+# Its shape about the centroid, ``r = 1 + sum a_l P_l``: E-parts eps E (5/2) P2, eps^2 f_B E (3/8) P3, and at
+# eps^3 f_B^2 E the prestressed response {l: a_l} below (B's own P2 shape -(37/76) (eps f_B)^2 stiffens or
+# softens its response to the strain); a_0 = -(2/5)(-37/76)(5/2) keeps the volume.
+STRAINED_SHAPE3 = {0: Fr(37, 76), 2: Fr(53195, 40432), 4: -Fr(975, 532)}
 # a_3 = lim L^2 c3(L) (c3 = a_3/L^2 + O(L^-4)): (3/4) x [STRAIN_RESPONSE3 - G_3 a_3], G_3 a_3 = (-3/7)(-1213/50160)
-# the frozen P3 shape's strain translation, which B's own O(eps^3) stresslet at A cancels.
+# the frozen P3 shape's strain translation, which B's own O(eps^3) stresslet at A cancels; equally
+# (3/4) [a_2/5 - a_0 + 2 MOBILITY_P2_SQUARED (-37/76)(5/2)] with STRAINED_SHAPE3 (B's mobility change):
+# 31917/161728 (P2 response) - 111/304 (volume) + 1443/2128 (cross term of the delta^2 mobility).
 SWIM_A3 = Fr(82533, 161728)
