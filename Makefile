@@ -4,9 +4,10 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
+DOCS_STAMP := $(VENV)/.docs-stamp
 OUT ?= out
 
-.PHONY: test test-all fuzz reproduce reproduce-quick reference wheel-check derive clean
+.PHONY: test test-all fuzz reproduce reproduce-quick reference wheel-check derive docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -44,6 +45,17 @@ derive: $(STAMP)
 	$(BIN)/python derivation/interactions.py
 	$(BIN)/python derivation/elastic_sphere.py
 	$(BIN)/python derivation/strain_coupling.py
+
+# The documentation site (mkdocs.yml, pages in docs/, the API reference from the docstrings) into $(OUT)/site.
+# The docs extra only: mkdocstrings reads the source statically, so the build imports no JAX.
+$(DOCS_STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[docs]"
+	touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	$(BIN)/mkdocs build --strict -d $(OUT)/site
 
 clean:
 	rm -rf $(OUT) .pytest_cache
