@@ -7,12 +7,15 @@ STAMP := $(VENV)/.installed-stamp
 DOCS_STAMP := $(VENV)/.docs-stamp
 OUT ?= out
 
-.PHONY: test test-all fuzz reproduce reproduce-quick reference wheel-check derive docs clean
+MIN_VENV := .venv-min
 
-$(STAMP): pyproject.toml
+.PHONY: test test-all test-min fuzz reproduce reproduce-quick reference wheel-check derive docs constraints clean
+
+# Installs pinned to the versions CI runs with (constraints/ci.txt; `make constraints` regenerates it).
+$(STAMP): pyproject.toml constraints/ci.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test,reference]"
+	$(BIN)/python -m pip install --quiet -c constraints/ci.txt -e ".[test,reference]"
 	touch $(STAMP)
 
 test: $(STAMP)
@@ -21,6 +24,20 @@ test: $(STAMP)
 # Everything, the slow checks included (the finite-element reference's finer meshes).
 test-all: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadfile
+
+# The suite on the declared dependency floors (constraints/minimum.txt, each floor with the reason it is
+# the lowest), in its own venv.
+test-min:
+	$(PYTHON) -m venv $(MIN_VENV)
+	$(MIN_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(MIN_VENV)/bin/python -m pip install --quiet -c constraints/minimum.txt -e ".[test,reference]"
+	$(MIN_VENV)/bin/python -m pytest -q -n auto --dist loadfile -m "not slow"
+
+# Record the versions of .venv as CI's constraints (after `make test` passed on them).
+constraints: $(STAMP)
+	head -9 constraints/ci.txt > constraints/ci.new
+	$(BIN)/python -m pip freeze --exclude-editable | grep -v elastoswim >> constraints/ci.new
+	mv constraints/ci.new constraints/ci.txt
 
 # Property-based tests at full size: over 10,000 examples (tests/test_fuzz.py, profile "fuzz" in conftest).
 fuzz: $(STAMP)
@@ -51,11 +68,11 @@ derive: $(STAMP)
 $(DOCS_STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[docs]"
+	$(BIN)/python -m pip install --quiet -c constraints/ci.txt -e ".[docs]"
 	touch $(DOCS_STAMP)
 
 docs: $(DOCS_STAMP)
 	$(BIN)/mkdocs build --strict -d $(OUT)/site
 
 clean:
-	rm -rf $(OUT) .pytest_cache
+	rm -rf $(OUT) .pytest_cache $(MIN_VENV)

@@ -100,6 +100,7 @@ nav:
       - Design: api/design.md
       - Method choice: api/choose.md
       - Full-order table: api/full_order.md
+      - Calibrated variant: api/calibrated.md
       - Rigid pair: api/rigid_pair.md
       - Full-order solver: api/reference.md
       - Errors and warnings: api/errors.md

@@ -50,10 +50,11 @@ from .couplings import sphere_velocities as sphere_velocities
 from .dynamics import Trajectory as Trajectory
 from .dynamics import simulate as simulate
 from .params import SwimmerConfig as SwimmerConfig
+from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
 from .params import SwimmerParams as SwimmerParams
 
 __version__ = "0.1.0"
-VARIANTS = tuple(constants.VARIANTS)
+VARIANTS = tuple(constants.VARIANTS)  # of the fields; the swimmer has SWIMMER_VARIANTS
 
 __all__ = [
     "__version__",
@@ -100,6 +101,7 @@ __all__ = [
     "surface_radius",
     "surface_shape_term",
     "sweep",
+    "SWIMMER_VARIANTS",
     "SwimmerConfig",
     "SwimmerParams",
     "Trajectory",

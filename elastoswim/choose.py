@@ -37,11 +37,15 @@ What the estimate does not cover, because the reference is the model itself: its
 - ``"full order"``: where the stored full-order table reaches (its separations, ``eps max|f|`` within its
   loads), the variant's measured error against the full solution at fixed L (``full_order.model_error``):
   the model's own error, all of it, as far as the quasi-static full problem goes;
+- variant "calibrated" (fitted to the full solution, ``elastoswim.calibrated``) has one instead:
+  ``"calibration"``, its cross-validated error inside the fitted range, ``inf`` outside it; where an
+  asymptotic variant's errors exceed ``tol`` and the calibrated one's does not, the warning says so;
 - the quasi-static solid (``nu eps << 1``) is assumed and not estimated.
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, field
 
@@ -119,10 +123,13 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
     def chosen(method, changes, estimate, value):
         large = {name: error for name, error in model_errors.items() if error > tol}
         if large:
+            calibrated = _calibrated_error(params, config)
+            advice = (f"; variant 'calibrated' is within ~{calibrated:.1e} of the full solution here"
+                      if config.variant != "calibrated" and calibrated <= tol else "")
             warnings.warn(f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
                           + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
-                          + f" exceeds tol = {tol:.1e}: no method of this model can promise it", ModelWarning,
-                          stacklevel=3)
+                          + f" exceeds tol = {tol:.1e}: no method of this model can promise it" + advice,
+                          ModelWarning, stacklevel=3)
         return MethodChoice(method, config.replace(**changes), estimate, value, estimates, model_errors)
 
     values = {method: {top: ubar(method)} for method in METHODS[:-1]}
@@ -140,8 +147,9 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
         d = abs(stroke / quadrature - 1) if quadrature else 1.0
         remainder += STROKE_REMAINDER * d**2 * abs(stroke)
     estimates = {}
+    orders = (top,) if config.variant == "calibrated" else range(top + 1)  # fitted at order 3 only
     for method in METHODS[:-1]:
-        for k in range(top + 1):
+        for k in orders:
             if k not in values[method]:
                 values[method][k] = ubar(method, order=k)
             estimate = (abs(values[method][k] - stroke) + remainder) / scale
@@ -174,11 +182,31 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
     return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
 
 
+def _closest_approach(params: SwimmerParams, config: SwimmerConfig) -> float:
+    """The smallest separation of the leading-order stroke over a period (256 samples)."""
+    t = jnp.arange(256) * (params.forcing.period / 256)
+    return float(jnp.min(jax.vmap(lambda t: prescribed_separation(t, params.L, params.forcing, config))(t)))
+
+
+def _calibrated_error(params: SwimmerParams, config: SwimmerConfig) -> float:
+    """Variant "calibrated"'s error against the full solution: its cross-validated error inside the
+    fitted range (``calibrated.cross_validation``, interior separations), ``inf`` outside it (the fitted
+    powers extrapolate), where the stroke's closest approach counts as the separation."""
+    from .calibrated import calibrated_range, cross_validated_error, reach_at
+
+    forcing = params.forcing
+    closest = _closest_approach(params, config)
+    if closest < calibrated_range()[0][0] or float(params.eps) * forcing.peak() > reach_at(closest):
+        return math.inf
+    return cross_validated_error()
+
+
 def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
     """The model's own errors that the estimates leave out, relative (module docstring)."""
     forcing = params.forcing
-    t = jnp.arange(256) * (forcing.period / 256)
-    closest = float(jnp.min(jax.vmap(lambda t: prescribed_separation(t, params.L, forcing, config))(t)))
+    if config.variant == "calibrated":
+        return {"calibration": _calibrated_error(params, config)}
+    closest = _closest_approach(params, config)
     errors = {"first reflection": first_reflection_error_near(closest),
               "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1)}
     measured = full_order.model_error(config.variant, float(params.eps) * forcing.peak(), float(params.L))

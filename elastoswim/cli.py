@@ -18,6 +18,8 @@ from pathlib import Path
 
 # The methods of elastoswim.METHODS (not imported here: the parser must work before jax starts).
 METHOD_CHOICES = ("closed", "quadrature", "stroke", "ode")
+# elastoswim.params.SWIMMER_VARIANTS, likewise.
+VARIANT_CHOICES = ("paper", "consistent", "calibrated")
 
 
 def _start_in_float64(argv) -> None:
@@ -30,8 +32,9 @@ def _start_in_float64(argv) -> None:
 
 
 def _model_arguments(parser, *, method=True) -> None:
-    parser.add_argument("--variant", choices=("paper", "consistent"), default="paper",
-                        help="paper: as published; consistent: corrected (default paper)")
+    parser.add_argument("--variant", choices=VARIANT_CHOICES, default="paper",
+                        help="paper: as published; consistent: corrected; calibrated: consistent with the powers "
+                             "of 1/L it does not derive fitted to the full solution (default paper)")
     parser.add_argument("--actuation", choices=("force", "length"), default="force")
     if method:
         parser.add_argument("--method", choices=(*METHOD_CHOICES, "auto"), default="ode",

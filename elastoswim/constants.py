@@ -207,8 +207,10 @@ FAXEN_P2_LAPLACIAN = -Fr(1, 6)
 FAXEN_P2_AXIAL = Fr(1, 2)
 
 # --------------------------------------------------------------------------------------------
-# Beyond the consistent model's couplings: the swimming speed at fixed L to higher order
-# (derivation/strain_coupling.py). Not used by the swimmer. With U_even(f) = f M_odd(eps f),
+# The completed swimming speed at fixed L (derivation/strain_coupling.py; docs/physics.md section 2.5).
+# The consistent swimmer's ``reflection`` coupling uses REFLECTED_SHAPE2 and STRAINED_STRESSLET_P2, its
+# ``strain`` coupling STRAIN_RESPONSE3; SWIM_C1 and SWIM_A3 are what they add up to (tests/test_completion.py
+# checks the velocity tables against them, and them against the full solution). With U_even(f) = f M_odd(eps f),
 # M_odd(s) = c1(L) s + c3(L) s^3 + ..., orientation s = +1, f_A = f = -f_B. B is quasi-static, a rigid
 # body of its current shape at each instant, so the pair's mobility matrix is symmetric and
 # U_A + U_B = f (M_AA - M_BB) = f (1 - mu_B[shape]) + O(f/L^4): below L^-4 every swimming term is B's

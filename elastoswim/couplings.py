@@ -16,11 +16,14 @@ from the corrected solid problem (``U_2 = -37/380``, ``s^(2) = -(37/76) f^2 P2``
 ``U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v``; and three couplings the paper drops, each
 switchable (``SwimmerConfig``): ``deformation`` (B's P2 shape
 ``delta_2 = s eps f_A (-(15/4)/L^2 + (105/19)/L^4)`` in A's strain: its mobility ``f_B delta_2/5``, its
-Faxen law, and its flow at A), ``strain`` (the translation ``G_n a_n E_zz`` of B's odd shape modes in A's
-strain, the reciprocal partner of their stresslet at A) and ``sliding`` (B's surface slips at
-``eps (df_B/dt)/2 sin(theta) e_theta``: a squirmer moving at ``eps (df_B/dt)/3`` with a potential-dipole
-field at A). Every term driven by A's strain carries the orientation ``s`` (a mirror image swims the
-other way: ``tests/test_mirror.py``).
+Faxen law, and its flow at A), ``reflection`` (B's shape from its own flow reflected by A,
+``delta_2 += s eps f_B (75/4)/L^5``, and that shape changing B's stresslet in A's strain, seen at A at
+1/L^6), ``strain`` (B's O(eps^3) translation ``gamma_3 (eps f_B)^3 E_zz`` in A's strain as a prestressed
+deformed body; its frozen-shape part cancels the stresslet of B's odd shape modes at A) and ``sliding``
+(B's surface slips at ``eps (df_B/dt)/2 sin(theta) e_theta``: a squirmer moving at ``eps (df_B/dt)/3``
+with a potential-dipole field at A). With all of them the swimming speed at fixed L is exact through
+``eps/L^6`` and ``eps^3/L^2`` (``tests/test_completion.py``). Every term driven by A's strain carries the
+orientation ``s`` (a mirror image swims the other way: ``tests/test_mirror.py``).
 """
 
 from __future__ import annotations
@@ -40,11 +43,13 @@ from .constants import (
     FAXEN_P2_LAPLACIAN,
     FAXEN_SPHERE,
     PAPER,
+    REFLECTED_SHAPE2,
     SHAPE_MODES,
     SQUIRMER_TRANSLATION,
     SQUIRMER_VR,
     SQUIRMER_VTH,
-    STRAIN_TRANSLATION,
+    STRAIN_RESPONSE3,
+    STRAINED_STRESSLET_P2,
 )
 from .params import SwimmerConfig
 
@@ -71,6 +76,13 @@ def far_field(*tables: Monomials) -> tuple[Monomials, ...]:
         for n, k, m in table:
             top[(n, k)] = max(m, top.get((n, k), m))
     return tuple({key: c for key, c in table.items() if key[2] == top[key[:2]]} for table in tables)
+
+
+def leading(poly: Poly) -> Poly:
+    """The slowest-decaying term of a Laurent polynomial in L."""
+    laurent = poly.laurent()
+    top = max(laurent)
+    return Poly.in_r({top: laurent[top]})
 
 
 def _b_field_at_a(config: SwimmerConfig, faxen) -> Monomials:
@@ -119,13 +131,25 @@ def _consistent_couplings(config: SwimmerConfig, faxen):
         # B's P2 shape is driven by A's strain E_zz at B, which is odd in the direction from A to B:
         # delta_2 = s eps f_A sum_m c_m L^m, so a mirror image (s, f) -> (-s, -f) keeps B's shape.
         delta = s * Poly.in_r(AMBIENT_SHAPE2)  # per eps f_A
+        if config.reflection:
+            # B's own flow reflected by A strains B too: delta_2 += s eps f_B sum_m c_m L^m, f_B = -f_A.
+            delta = delta - s * Poly.in_r(REFLECTED_SHAPE2)
         add_terms(on_b, 1, 2, delta, -SHAPE_MODES[2].translation)  # mobility f_B delta/5; f_A f_B = -f^2
         add_terms(on_b, 1, 2, delta * shape_faxen, 1)  # f_A delta (...); f_A^2 = f^2
         mode = axial_of(SHAPE_MODES[2].velocity_r, SHAPE_MODES[2].velocity_theta, -s)
         add_terms(on_a, 1, 2, delta * (mode.value + faxen * mode.laplacian), -1)  # f_B delta
+        if config.reflection:
+            # B, held force-free in A's strain, answers with a stresslet whose far field r^2 v_r ->
+            # (-5/4 + K_2 delta) E_zz (3 C^2 - 1); the rigid part -5/4 is the pair's second reflection
+            # (linear in f: no swimming), the K_2 delta part is B's shape seen at A: v_z = -s v_r at
+            # r = L, C^2 = 1. Only its leading power is derived (1/L^6; docs/physics.md section 2.5).
+            stresslet = leading(delta) * leading(strain) * Poly.in_r({-2: 2})
+            add_terms(on_a, 1, 2, stresslet, -s * STRAINED_STRESSLET_P2)  # f_A delta E_zz; f_A^2 = f^2
     if config.order >= 3 and config.strain:
-        for n, a_n in CONSISTENT.shape[3].legendre().items():  # s^(3) = sum a_n f_B^3 P_n
-            add_terms(on_b, 3, 4, strain, -STRAIN_TRANSLATION[n] * a_n)  # G_n a_n f_B^3 f_A E_zz; f_B^3 f_A = -f^4
+        # B's O(eps^3) translation in A's strain, U_B += gamma_3 (eps f_B)^3 E_zz: the response of its
+        # prestressed, deformed body; B's own O(eps^3) stresslet at A (in ``on_a``) cancels the part of it
+        # that is the frozen shape's translation (reciprocity; docs/physics.md section 2.5).
+        add_terms(on_b, 3, 4, strain, -STRAIN_RESPONSE3)  # f_B^3 f_A = -f^4
     return on_a, on_b
 
 
@@ -135,7 +159,14 @@ def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
 
     Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
     (module docstring). ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
+    Variant "calibrated": the consistent tables plus the fitted float monomials of ``elastoswim.calibrated``.
     """
+    if config.variant == "calibrated":
+        from .calibrated import calibrated_corrections
+
+        table_a, table_b = velocity_monomials(config.replace(variant="consistent"))
+        fit_a, fit_b = calibrated_corrections(config.orientation)
+        return merge(table_a, fit_a), merge(table_b, fit_b)
     coefficients = variant_coefficients(config.variant)
     faxen = FAXEN_SPHERE if config.faxen else 0
     self_a: Monomials = {(0, 1, 0): Fraction(1)}
@@ -149,6 +180,20 @@ def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     return merge(self_a, on_a), merge(self_b, on_b)
 
 
+def velocity_degree(config: SwimmerConfig) -> int:
+    """The highest power of f in the velocity tables: ``order + 1`` (4 at order 3), 6 for "calibrated"."""
+    return max(k for table in velocity_monomials(config) for (_, k, _) in table)
+
+
+def swimming_coefficients(config: SwimmerConfig, n: int) -> dict[int, Fraction]:
+    """``{m: c}``: the model's ``c_n(L) = sum_m c L^m``, the coefficient of ``s^n`` in the midpoint velocity's
+    odd part ``M_odd(s)``, ``U_even(f) = f M_odd(eps f)`` at fixed L (orientation +1; n odd).
+    docs/physics.md section 2.5 gives the full solution's."""
+    table_a, table_b = velocity_monomials(config.replace(orientation=1))
+    keys = {key for key in table_a.keys() | table_b.keys() if key[:2] == (n, n + 1)}
+    return {key[2]: (table_a.get(key, 0) + table_b.get(key, 0)) / 2 for key in sorted(keys)}
+
+
 @lru_cache(maxsize=None)
 def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.
@@ -157,6 +202,8 @@ def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """
     if config.variant == "paper" or not config.sliding or config.order < 1:
         return {}, {}
+    if config.variant == "calibrated":
+        return rate_monomials(config.replace(variant="consistent"))
     b1 = CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), 0)  # u_theta^(1)/sin at r = 1: 1/2
     squirmer = axial_of(SQUIRMER_VR, SQUIRMER_VTH, -config.orientation)
     on_a: Monomials = {}

@@ -49,6 +49,7 @@ from .couplings import (
     merge,
     sliding_shift_monomials,
     sphere_velocities,
+    velocity_degree,
     velocity_monomials,
 )
 from .dynamics import driving_force, mean_velocity_sensitivities, prescribed_separation, solve_cycles
@@ -57,15 +58,13 @@ from .rigid_pair import warn_first_reflection
 
 # In order of cost.
 METHODS = ("closed", "quadrature", "stroke", "ode")
-# The instantaneous swimming velocity is a polynomial of degree <= 4 in f (order 3: eps^3 f_B^4).
-MOMENTS = 4
 # DriftWarning when |d<L>/dt| under force actuation exceeds this fraction of |Ubar| (plus round-off).
 DRIFT_WARN = 1e-2
 
 
 class MeanRates(eqx.Module):
     """Cycle means of one run (units of U_ch): ``velocity`` Ubar of the midpoint along e_z, and
-    ``separation`` the secular rate d<L>/dt (zero under length actuation; under force actuation the
+    ``separation`` the secular rate ``d<L>/dt`` (zero under length actuation; under force actuation the
     stroke does not repeat when it is not zero)."""
 
     velocity: jax.Array
@@ -74,7 +73,7 @@ class MeanRates(eqx.Module):
 
 def quadrature_points(params: SwimmerParams, config: SwimmerConfig) -> int:
     """Points per period: the configuration's, or more where the forcing needs them to be exact."""
-    return max(config.quadrature_points, params.forcing.quadrature_minimum)
+    return max(config.quadrature_points, params.forcing.quadrature_minimum(velocity_degree(config)))
 
 
 def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
@@ -97,26 +96,30 @@ def _stroke_rate(table_a: Monomials, table_b: Monomials, orientation: int) -> Mo
 def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """Exact far-field cycle means ``sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``): of the
     midpoint velocity and of the stroke rate ``s (U_B - U_A)`` (force actuation: with the drift of the
-    sliding surface's displacement, ``<dD_0/dL shift>``, ``D_0`` the rigid stroke rate)."""
-    table_a, table_b = velocity_monomials(config.replace(far_field=True))
+    sliding surface's displacement, ``<dD_0/dL shift>``, ``D_0`` the rigid stroke rate). Variant
+    "calibrated" has no far field to take (its powers of 1/L are fitted together): its closed form is the
+    fixed-L cycle mean of its whole tables."""
+    calibrated = config.variant == "calibrated"
+    table_a, table_b = velocity_monomials(config if calibrated else config.replace(far_field=True))
     rigid = {key: c for key, c in _stroke_rate(*velocity_monomials(config), config.orientation).items() if key[0] == 0}
     drift = dict(_stroke_rate(table_a, table_b, config.orientation))
     for (_, _, m1), c1 in rigid.items():  # (0, 1, m1) d/dL times the shift (1, 1, m2): <f (f - f(0))> = <f^2>
         for (_, _, m2), c2 in sliding_shift_monomials(config).items():
             if m1:
                 drift[(1, 2, m1 - 1 + m2)] = drift.get((1, 2, m1 - 1 + m2), 0) + m1 * c1 * c2
-    (drift,) = far_field(drift)
+    if not calibrated:
+        (drift,) = far_field(drift)
     return merge(table_a, table_b, Fraction(1, 2)), merge(drift, {})
 
 
 def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
     """``<f^k>`` over a period, k = 0..4 (exact for a sinusoid and for Fourier forcing)."""
-    return params.forcing.moments(MOMENTS, quadrature_points(params, config))
+    return params.forcing.moments(velocity_degree(config), quadrature_points(params, config))
 
 
-def _in_powers_of_f(table: Monomials, eps, separation):
-    """``[d_0, ..., d_4]`` with ``sum c eps^n f^k L^m = sum_k d_k f^k`` (arrays)."""
-    out = [jnp.zeros_like(separation) for _ in range(MOMENTS + 1)]
+def _in_powers_of_f(table: Monomials, eps, separation, degree: int):
+    """``[d_0, ..., d_degree]`` with ``sum c eps^n f^k L^m = sum_k d_k f^k`` (arrays)."""
+    out = [jnp.zeros_like(separation) for _ in range(degree + 1)]
     for (n, k, m), c in sorted(table.items()):
         out[k] = out[k] + float(c) * eps**n * separation**m
     return out
@@ -126,16 +129,23 @@ def _truncated_product(a, b, degree):
     return [sum(a[i] * b[j - i] for i in range(j + 1)) for j in range(degree + 1)]
 
 
-def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
-    """``f = sum_j a_j y^j`` (j <= order + 1) solving ``s (U_B - U_A)(f) = y`` at the rest separation: the
-    reversion of the stroke-rate polynomial ``sum_k d_k f^k`` (Lagrange inversion; ``d_k = O(eps^(k-1))``,
-    so the truncation at ``y^(order + 1)`` keeps every term of the model's order in eps)."""
+def _internal_force_series(params: SwimmerParams, config: SwimmerConfig, degree: int):
+    """``[a_0, ..., a_degree]``, ``f = sum_j a_j y^j`` solving ``s (U_B - U_A)(f) = y`` at the rest separation:
+    the reversion of the stroke-rate polynomial ``y = sum_k d_k f^k`` (``d_k = O(eps^(k-1))``, so the
+    truncation at ``y^(order + 1)`` keeps every term of the model's order in eps). Order by order,
+    ``a_1 = 1/d_1`` and ``a_n = -[y^n] (sum_(k>=2) d_k f^k) / d_1``, whose right side needs only a_1..a_(n-1)."""
     table_a, table_b = velocity_monomials(config)
     stroke = _stroke_rate(table_a, table_b, config.orientation)
-    d1, d2, d3, d4 = _in_powers_of_f(stroke, params.eps, params.L)[1:]
-    series = [jnp.zeros_like(d1), 1 / d1, -d2 / d1**3, (2 * d2**2 - d1 * d3) / d1**5,
-              (5 * d1 * d2 * d3 - 5 * d2**3 - d1**2 * d4) / d1**7]
-    return series[: config.order + 2]
+    d = _in_powers_of_f(stroke, params.eps, params.L, velocity_degree(config))
+    zero = jnp.zeros_like(d[1])
+    series = [zero, 1 / d[1]] + [zero] * (degree - 1)
+    for n in range(2, degree + 1):
+        power, rest = list(series), zero
+        for k in range(2, min(n, len(d) - 1) + 1):
+            power = _truncated_product(power, series, n)  # f^k as a series in y, through y^n
+            rest = rest + d[k] * power[n]
+        series[n] = -rest / d[1]
+    return series
 
 
 def _closed(params, config):
@@ -147,10 +157,10 @@ def _closed(params, config):
                      jnp.zeros_like(params.L)) for table in (midpoint, stroke_rate)]
         return means[0], means[1]
     # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j.
-    degree = config.order + 1
-    force = _internal_force_series(params, config)
+    degree = velocity_degree(config) if config.variant == "calibrated" else config.order + 1
+    force = _internal_force_series(params, config, degree)
     power, velocity = [jnp.ones_like(params.L)] + [jnp.zeros_like(params.L)] * degree, [jnp.zeros_like(params.L)] * (degree + 1)
-    for w in _in_powers_of_f(midpoint, params.eps, params.L)[1:degree + 1]:
+    for w in _in_powers_of_f(midpoint, params.eps, params.L, velocity_degree(config))[1:degree + 1]:
         power = _truncated_product(power, force, degree)  # f^k as a series in y
         velocity = [v + w * q for v, q in zip(velocity, power)]
     moments = forcing_moments(params, config)
@@ -222,7 +232,12 @@ def _warn(where: str, params, config, ubar=None, drift=None) -> None:
     if not is_concrete(params, ubar, drift):
         return
     warn_expansion(params.forcing.peak(), params.eps, config.order, where)
-    warn_first_reflection(params.L, where)
+    if config.variant == "calibrated":  # fitted to the full solution: its range, not the first reflection's
+        from .calibrated import warn_outside
+
+        warn_outside(float(np.min(params.L)), float(np.max(params.eps * params.forcing.peak())), where)
+    else:
+        warn_first_reflection(params.L, where)
     if drift is None or config.actuation != "force":
         return
     ubar, drift = np.asarray(ubar), np.asarray(drift)
@@ -236,7 +251,7 @@ def _warn(where: str, params, config, ubar=None, drift=None) -> None:
 
 @readable
 def mean_rates(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()) -> MeanRates:
-    """Cycle-mean midpoint velocity Ubar and separation rate d<L>/dt (units of U_ch) by ``method``."""
+    """Cycle-mean midpoint velocity Ubar and separation rate ``d<L>/dt`` (units of U_ch) by ``method``."""
     _check_inputs(params, method, config)
     ubar, drift = _rates_jit(params, method, config)
     _warn("mean_rates", params, config)

@@ -97,7 +97,7 @@ def _peak_bound(forcing: Fourier, sharpness=None):
 
 def leading_power(forcing: Fourier, separation, actuation: str = "force"):
     """The pair's dissipated power at leading order, ``2 g(L) <f^2>`` with ``g`` the first-reflection pair
-    mobility (Parseval for <f^2>); under length actuation the profile is the stroke rate and the force
+    mobility (Parseval for ``<f^2>``); under length actuation the profile is the stroke rate and the force
     ``f/g``, so ``2 <f^2>/g``."""
     g = first_reflection_approach(separation)
     mean_square = jnp.sum(forcing.cos**2 + forcing.sin**2) / 2

@@ -52,10 +52,10 @@ class AbstractForcing(eqx.Module):
 
     nu: eqx.AbstractVar[jax.Array]
 
-    @property
     @abc.abstractmethod
-    def quadrature_minimum(self) -> int:
-        """Trapezoidal points per period that integrate a degree-4 polynomial of f exactly (1: unknown)."""
+    def quadrature_minimum(self, degree: int) -> int:
+        """Trapezoidal points per period that integrate a polynomial of degree ``degree`` in f exactly
+        (1: unknown)."""
 
     @property
     def period(self):
@@ -99,8 +99,9 @@ class Sinusoid(AbstractForcing):
         self.nu = _eager_frequency(as_real(nu, "Sinusoid.nu"), "Sinusoid")
         self.amplitude = as_real(amplitude, "Sinusoid.amplitude")
 
-    # The velocity is a polynomial of degree <= 4 in f: harmonics <= 4, exact with 5 trapezoidal points.
-    quadrature_minimum = 5
+    def quadrature_minimum(self, degree: int) -> int:
+        """A polynomial of degree d in sin has harmonics <= d: exact with d + 1 trapezoidal points."""
+        return degree + 1
 
     def __call__(self, t):
         return self.amplitude * jnp.sin(self.nu * t)
@@ -156,10 +157,9 @@ class Fourier(AbstractForcing):
     def harmonics(self) -> int:
         return self.cos.shape[-1]
 
-    @property
-    def quadrature_minimum(self) -> int:
-        """Trapezoidal points that integrate a degree-4 polynomial of f (harmonics <= 4K) exactly."""
-        return 4 * self.harmonics + 1
+    def quadrature_minimum(self, degree: int) -> int:
+        """Trapezoidal points that integrate a polynomial of degree d in f (harmonics <= d K) exactly."""
+        return degree * self.harmonics + 1
 
     def _phases(self, t):
         """``k nu t`` with shape ``t.shape + (K,)``, and ``k nu`` (K,)."""
@@ -206,8 +206,9 @@ class Periodic(AbstractForcing):
         self.fn = fn
         self.nu = _eager_frequency(as_real(nu, "Periodic.nu"), "Periodic")
 
-    # Unknown bandwidth: the configuration's quadrature_points decide (spectral for smooth fn).
-    quadrature_minimum = 1
+    def quadrature_minimum(self, degree: int) -> int:
+        """Unknown bandwidth: the configuration's quadrature_points decide (spectral for smooth fn)."""
+        return 1
 
     def __call__(self, t):
         return self.fn(t)

@@ -14,7 +14,7 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ._validate import as_real, eps_failure, guard, variant_coefficients
+from ._validate import as_real, eps_failure, guard
 from .forcing import AbstractForcing, Sinusoid
 
 # The swimmer's two spheres of radius 1 touch at L = 2.
@@ -26,6 +26,8 @@ IMPLICIT = ("kvaerno5",)
 ADJOINT_NAMES = ("recursive", "forward", "direct")
 # The velocities are polynomials of degree <= 4 in f: a sinusoid's cycle mean is exact with 5 points.
 MIN_QUADRATURE_POINTS = 5
+# The swimmer's variants: the fields' two (constants.VARIANTS) and the one fitted to the full solution.
+SWIMMER_VARIANTS = ("paper", "consistent", "calibrated")
 
 
 class SwimmerParams(eqx.Module):
@@ -87,16 +89,21 @@ class SwimmerConfig:
     """What changes the compiled program (static, hashable). The defaults reproduce the paper's recipe.
 
     Attributes:
-        variant: ``"paper"`` (the published model, printed slips mended) or ``"consistent"`` (the corrected
-            model; docs/physics.md).
+        variant: ``"paper"`` (the published model, printed slips mended), ``"consistent"`` (the corrected
+            model; docs/physics.md) or ``"calibrated"`` (the consistent model with the powers of 1/L it does
+            not derive fitted to the full solution, ``elastoswim.calibrated``; every coupling on, order 3).
         order: truncation in eps of B's fields and of the couplings, 0 to 3.
         faxen: include the Faxen Laplacian corrections of every sphere's velocity in the other's flow.
         far_field: keep, of every coupling monomial, only the slowest-decaying power of 1/L (the limit in
             which the closed forms are exact).
         deformation: variant "consistent": B's O(eps) P2 shape in A's strain (its mobility, its Faxen law,
             its flow at A). Ignored by "paper".
-        strain: variant "consistent": the translation of B's odd shape modes in A's strain, the reciprocal
-            partner of their stresslet at A. Ignored by "paper".
+        strain: variant "consistent": B's O(eps^3) translation in A's strain, the whole response of its
+            deformed, prestressed body (the frozen odd shape modes' translation is the part that cancels
+            their stresslet at A). Ignored by "paper".
+        reflection: variant "consistent": B's O(eps) P2 shape from its own flow reflected by A (1/L^5) and
+            that shape's change of B's stresslet in A's strain, seen at A (1/L^6); with them the O(eps)
+            swimming is exact through 1/L^6. Ignored by "paper".
         sliding: variant "consistent": B's sliding surface (the O(eps) tangential displacement changing in
             time: a squirmer). Ignored by "paper".
         orientation: ``+1``: A behind B (``z_B = z_A + L``); ``-1``: the mirror image.
@@ -124,6 +131,7 @@ class SwimmerConfig:
     far_field: bool = False
     deformation: bool = True
     strain: bool = True
+    reflection: bool = True
     sliding: bool = True
     orientation: int = 1
     solver: str = "tsit5"
@@ -139,7 +147,8 @@ class SwimmerConfig:
     quadrature_points: int = 64
 
     def __post_init__(self):
-        variant_coefficients(self.variant)
+        if self.variant not in SWIMMER_VARIANTS:
+            raise ValueError(f"unknown variant {self.variant!r}; choose one of {list(SWIMMER_VARIANTS)}")
 
         def integer(value, lowest):
             return isinstance(value, int) and not isinstance(value, bool) and value >= lowest
@@ -152,8 +161,14 @@ class SwimmerConfig:
 
         checks = {
             "order must be an integer in 0..3": integer(self.order, 0) and self.order <= 3,
-            "faxen, far_field, deformation, strain and sliding must be True or False": all(
-                flag(v) for v in (self.faxen, self.far_field, self.deformation, self.strain, self.sliding)),
+            "faxen, far_field, deformation, strain, reflection and sliding must be True or False": all(
+                flag(v) for v in (self.faxen, self.far_field, self.deformation, self.strain, self.reflection,
+                                  self.sliding)),
+            "variant 'calibrated' is fitted with every coupling of the consistent model: it needs order=3, "
+            "faxen, deformation, strain and reflection on and far_field off (sliding, a rate effect the "
+            "quasi-static full solution does not have, may be switched)": self.variant != "calibrated" or (
+                self.order == 3 and self.faxen and self.deformation and self.strain and self.reflection
+                and not self.far_field),
             "orientation must be +1 or -1": self.orientation in (1, -1) and not isinstance(self.orientation, bool),
             f"solver must be one of {sorted(SOLVER_NAMES)}": self.solver in SOLVER_NAMES,
             f"adjoint must be one of {sorted(ADJOINT_NAMES)}": self.adjoint in ADJOINT_NAMES,

@@ -28,6 +28,7 @@ import numpy as np
 from . import sphere
 from ._validate import DriftWarning
 from .constants import PAPER, STRESSLET3_PAPER
+from .couplings import swimming_coefficients
 from .cycle import mean_velocity
 from .faxen import faxen_paper_elastic
 from .fields import fluid_velocity_term, surface_radius
@@ -126,6 +127,7 @@ def paper_table() -> list[dict]:
 
 def full_order_section() -> tuple[list[str], dict]:
     """The verdict of the full-order table (``elastoswim.full_order``): markdown lines and their data."""
+    from .calibrated import FIT_MIN_L, cross_validation
     from .full_order import compare, load_table
 
     table = load_table()
@@ -140,9 +142,12 @@ def full_order_section() -> tuple[list[str], dict]:
         "(method `quadrature`, small stroke, force actuation; relative errors in parentheses). Cells beyond the",
         "largest load the table solved at that L are left out.",
         "",
-        "| L | eps | Ubar full (error) | consistent | consistent closed | paper |",
-        "|---|---|---|---|---|---|",
+        "| L | eps | Ubar full (error) | consistent | consistent closed | paper | calibrated, this L left out |",
+        "|---|---|---|---|---|---|---|",
     ]
+    _, left_out = cross_validation(eps=comparison.eps, table=table)
+    fitted = np.isfinite(left_out).any(axis=1)
+    interior = fitted & (table.L > table.L[fitted].min()) & (table.L < table.L[fitted].max())
     for i in order:
         for j, e in enumerate(comparison.eps):
             full, error = comparison.full[i, j], comparison.error[i, j]
@@ -150,6 +155,7 @@ def full_order_section() -> tuple[list[str], dict]:
                 continue
             cells = [f"{comparison.models[key][i, j]:.4g} ({comparison.models[key][i, j] / full - 1:+.1e})"
                      for key in (("consistent", "quadrature"), ("consistent", "closed"), ("paper", "quadrature"))]
+            cells.append(f"{left_out[i, j]:+.1e}" if np.isfinite(left_out[i, j]) else "not fitted")
             lines.append(f"| {comparison.L[i]:g} | {e:g} | {full:.5g} ({error:.1e}) | " + " | ".join(cells) + " |")
     verdict = {}
     for variant in ("consistent", "paper"):
@@ -164,19 +170,31 @@ def full_order_section() -> tuple[list[str], dict]:
         "",
         f"**Verdict.** The full solution swims at O(eps/L^2), towards the elastic sphere: variant `consistent` is off by "
         f"{consistent.min():.1e} to {consistent.max():.1e}, variant `paper` by {paper.min():.2f} to {paper.max():.2f} "
-        "(its O(eps^3/L^2) law misses the leading order). Where each variant is within 1 % and 10 % of the full "
-        "solution (its error bar counted against it), as (L, eps):",
+        "(its O(eps^3/L^2) law misses the leading order). Variant `calibrated` (the consistent model with the "
+        "powers of 1/L it does not derive fitted to this table, `elastoswim.calibrated`), fitted without the L "
+        f"it is judged at, is off by at most {np.nanmax(np.abs(left_out[interior])):.1e} "
+        f"at the interior separations of its fitted range (L >= {FIT_MIN_L:g}; at the ends it extrapolates). "
+        "Where each asymptotic variant "
+        "is within 1 % and 10 % of the full solution (its error bar counted against it), as (L, eps):",
         "",
     ]
     for name, cells in verdict.items():
         lines.append(f"- {name}: " + (", ".join(f"({L:g}, {e:g})" for L, e in cells) if cells else "nowhere"))
     parts = table.odd_parts()
-    lines += ["", "The odd part of the midpoint velocity in s = eps f, `c1 s + c3 s^3 + c5 s^5`, per L "
-              "(the consistent model: `c1 L^2 -> 3/8`, `c3 L^2 -> 0`):", "",
-              "| L | c1 L^2 | c3 L^2 | largest load solved |", "|---|---|---|---|"]
+    model = {n: swimming_coefficients(SwimmerConfig(variant="consistent"), n) for n in (1, 3)}
+
+    def model_l2(n, L):  # L^2 c_n(L) of the consistent model's velocity tables
+        return sum(float(c) * L ** (m + 2) for m, c in model[n].items())
+
+    lines += ["", "The odd part of the midpoint velocity in s = eps f, `c1 s + c3 s^3 + c5 s^5`, per L, beside the "
+              "consistent model's (`c1` exact through 1/L^6, `c3` through 1/L^2: `L^2 c3 -> a_3 = 82533/161728`; "
+              "docs/physics.md section 2.5):", "",
+              "| L | c1 L^2 full | c1 L^2 consistent | c3 L^2 full | c3 L^2 consistent | largest load solved |",
+              "|---|---|---|---|---|---|"]
     for i in order:
-        lines.append(f"| {parts[i].L:g} | {parts[i].coefficients[0] * parts[i].L**2:.5f} | "
-                     f"{parts[i].coefficients[1] * parts[i].L**2:.4f} | {table.reach()[i]:g} |")
+        L = parts[i].L
+        lines.append(f"| {L:g} | {parts[i].coefficients[0] * L**2:.6f} | {model_l2(1, L):.6f} | "
+                     f"{parts[i].coefficients[1] * L**2:.4f} | {model_l2(3, L):.4f} | {table.reach()[i]:g} |")
     data = dict(L=comparison.L.tolist(), eps=comparison.eps.tolist(), full=comparison.full.tolist(),
                 error=comparison.error.tolist(),
                 models={f"{v} {m}": comparison.models[(v, m)].tolist() for v, m in comparison.models},

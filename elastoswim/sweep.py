@@ -2,13 +2,14 @@
 
 ``sweep(fn, params, grid)`` builds the outer product of the ``grid`` axes on top of ``params``, splits
 it into chunks (a progress bar counts them), and evaluates each chunk with ``jit(shard_map(vmap(fn)))``
-over a 1-D mesh of the local devices: each device runs its own slice in its own while loop. That is
-the route the diffrax maintainers recommend for adaptive solves (automatic sharding of a vmapped
-``diffeqsolve`` can be ~100x slower: diffrax#718, jax#20968). The same code runs on one CPU, several
-GPUs, or several hosts (pass ``devices``).
+over a 1-D mesh of the local devices: each device runs its own slice in its own while loop. For
+adaptive solves this is much faster than letting the compiler shard one vmapped ``diffeqsolve`` (whose
+single while loop would then synchronise every device at every step; docs/numerics.md). The same code
+runs on one CPU, several GPUs, or several hosts (pass ``devices``).
 
-vmap of an adaptive solve runs every member of a chunk until its slowest finishes (jax#2586), so a
-sweep over very different stiffness (e.g. nu over decades) is cheaper in chunks, grouped by difficulty.
+vmap of an adaptive solve runs every member of a chunk until its slowest finishes (a batched while loop
+stops when all its members do), so a sweep over very different stiffness (e.g. nu over decades) is
+cheaper in chunks, grouped by difficulty.
 """
 
 from __future__ import annotations

@@ -94,3 +94,20 @@ def test_bad_arguments_exit_2_with_a_reason(args, reason, cli):
 def test_help(command, cli):
     result = cli(*command, "--help")
     assert result.returncode == 0 and "usage: elastoswim" in result.stdout
+
+
+def test_the_parser_offers_the_library_s_methods_and_variants():
+    """The parser's choices are copies (it works before jax starts): they must stay the library's."""
+    import elastoswim as es
+    from elastoswim import cli
+    from elastoswim.params import SWIMMER_VARIANTS
+
+    assert cli.METHOD_CHOICES == es.METHODS and cli.VARIANT_CHOICES == SWIMMER_VARIANTS
+
+
+def test_ubar_calibrated(cli):
+    result = cli("ubar", "--eps", "0.1", "--L", "10", "--nu", "100", "--method", "quadrature", "--variant",
+                 "calibrated", "--actuation", "length", "--json")
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert data["variant"] == "calibrated" and data["ubar"] > 0

@@ -9,7 +9,8 @@ import pytest
 
 import elastoswim as es
 from elastoswim.axial import axial_of
-from elastoswim.constants import SHAPE_MODES, STRAIN_TRANSLATION
+from elastoswim.constants import CONSISTENT as CONSISTENT_COEFFICIENTS
+from elastoswim.constants import SHAPE_MODES, STRAIN_RESPONSE3, STRAIN_TRANSLATION, SWIM_A3
 from elastoswim.cycle import closed_form_monomials
 from elastoswim.couplings import velocity_monomials
 
@@ -38,31 +39,39 @@ def test_reciprocity_of_each_shape_mode(n):
     assert n == 2 or stresslet != 0  # P1 and P3 do carry a stresslet; P2 (fore-aft symmetric) none
 
 
-def test_the_papers_mechanism_cancels_in_the_consistent_model():
-    """The O(eps^3/L^2) terms (B's self-induced stresslet at A and B's shape in A's strain) cancel."""
+def test_the_papers_mechanism_cancels_and_the_strain_response_swims():
+    """At O(eps^3/L^2) B's self-induced stresslet at A cancels the translation of B's frozen odd shape
+    modes in A's strain (reciprocity, per mode above); what swims is the rest of B's translation in the
+    strain, the response of its prestressed, deformed body: U_mid = (3/4) (gamma_3 - sum_n G_n a_n)."""
     table_a, table_b = velocity_monomials(CONSISTENT)
-    assert table_a[(3, 4, -2)] != 0 and table_a[(3, 4, -2)] + table_b[(3, 4, -2)] == 0
+    frozen = sum(STRAIN_TRANSLATION[n] * a for n, a in CONSISTENT_COEFFICIENTS.shape[3].legendre().items())
+    assert frozen != 0 and table_a[(3, 4, -2)] == -Fraction(3, 2) * frozen  # E_zz f_A = -(3/2) s f/L^2
+    assert table_b[(3, 4, -2)] == Fraction(3, 2) * STRAIN_RESPONSE3
+    assert (table_a[(3, 4, -2)] + table_b[(3, 4, -2)]) / 2 == Fraction(3, 4) * (STRAIN_RESPONSE3 - frozen) == SWIM_A3
     velocity, drift = closed_form_monomials(CONSISTENT)
-    assert velocity == {(1, 2, -2): Fraction(3, 8), (2, 3, 0): Fraction(37, 760)}
+    assert velocity == {(1, 2, -2): Fraction(3, 8), (2, 3, 0): Fraction(37, 760), (3, 4, -2): SWIM_A3}
     # d<L>/dt: 3/4 from B's deformation by A, 1 from the sliding surface's shift of L (times <f^2>), and the
-    # O(eps^3) stresslet term, which cancels in U_A + U_B but doubles in U_B - U_A.
-    assert drift[(1, 2, -2)] == Fraction(7, 4) and drift[(3, 4, -2)] == 2 * table_b[(3, 4, -2)]
+    # O(eps^3) strain terms, whose A part cancels in U_A + U_B but doubles in U_B - U_A.
+    assert drift[(1, 2, -2)] == Fraction(7, 4)
+    assert drift[(3, 4, -2)] == table_b[(3, 4, -2)] - table_a[(3, 4, -2)]
 
 
-def test_closed_form_is_three_sixteenths():
+def test_closed_form_is_three_sixteenths_and_the_cubic_term():
+    """Sinusoid: <f^2> = 1/2, <f^4> = 3/8, <f^3> = 0."""
     for eps, L in [(0.05, 20.0), (0.01, 50.0)]:
-        np.testing.assert_allclose(es.mean_velocity(params(eps, L), "closed", CONSISTENT), 3 / 16 * eps / L**2, rtol=1e-14)
+        expected = 3 / 16 * eps / L**2 + 3 / 8 * float(SWIM_A3) * eps**3 / L**2
+        np.testing.assert_allclose(es.mean_velocity(params(eps, L), "closed", CONSISTENT), expected, rtol=1e-14)
 
 
 def test_consistent_mean_velocity_scaling_in_eps_and_L():
-    """Quadrature and ODE (small stroke) follow eps^1 and L^-2 and tend to (3/16) eps/L^2."""
+    """Quadrature and ODE (small stroke) follow eps^1 and L^-2 and tend to the closed form."""
     eps = np.array([0.005, 0.01, 0.02, 0.04])
     ode_eps = [float(es.mean_velocity(params(e, 40.0, 40.0), "ode", CONSISTENT)) for e in eps]
     assert abs(slope(eps, ode_eps) - 1) < 0.02
     Ls = np.array([20.0, 40.0, 80.0, 160.0])
     quad = np.array([float(es.mean_velocity(params(0.02, L), "quadrature", CONSISTENT)) for L in Ls])
     ode = np.array([float(es.mean_velocity(params(0.02, L, 40.0), "ode", CONSISTENT)) for L in Ls])
-    closed = 3 / 16 * 0.02 / Ls**2
+    closed = np.array([float(es.mean_velocity(params(0.02, L), "closed", CONSISTENT)) for L in Ls])
     assert abs(slope(Ls, quad) + 2) < 0.02 and abs(slope(Ls, ode) + 2) < 0.05
     assert abs(slope(Ls, quad / closed - 1) + 2) < 0.1  # full fields: O(1/L^2) corrections
     assert abs(ode[-1] / closed[-1] - 1) < 0.01
@@ -86,11 +95,16 @@ def test_force_actuation_drift_of_L():
 
 @pytest.mark.filterwarnings("ignore::elastoswim.DriftWarning")
 def test_switches_remove_their_terms():
-    """Without B's deformation by A there is no O(eps/L^2) swimming; without sliding the fixed-L drift of L
+    """Without B's deformation by A there is no O(eps/L^2) swimming (only the strain's O(eps^3/L^2)); without sliding the fixed-L drift of L
     loses the sliding shift's eps g'(L)/3 (for the sinusoid; (1/2) eps/L^2 far apart), g'(L) = 3/(2L^2) (1 - 2/L^2)
     the slope of the pair mobility (the shift's own 1/L^3 part enters at relative O(1/L^3))."""
     p = params()
-    assert abs(float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False)))) < 1e-20
+    without = float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False)))
+    np.testing.assert_allclose(without, 3 / 8 * float(SWIM_A3) * 0.05**3 / 20.0**2, rtol=1e-14)  # the strain's eps^3
+    # without the strain the paper's mechanism is left: B's own O(eps^3) stresslet at A, uncancelled
+    paper_mechanism = velocity_monomials(CONSISTENT)[0][(3, 4, -2)] / 2
+    bare = float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False, strain=False)))
+    np.testing.assert_allclose(bare, 3 / 8 * float(paper_mechanism) * 0.05**3 / 20.0**2, rtol=1e-14)
     for L in (20.0, 80.0):
         with_slide = es.mean_rates(params(L=L), "quadrature", CONSISTENT).separation
         without = es.mean_rates(params(L=L), "quadrature", CONSISTENT.replace(sliding=False)).separation

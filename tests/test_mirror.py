@@ -14,7 +14,7 @@ import elastoswim as es
 from elastoswim.cycle import closed_form_monomials
 from elastoswim.couplings import rate_monomials, sliding_shift_monomials, velocity_monomials
 
-SWITCHES = ("faxen", "far_field", "deformation", "strain", "sliding")
+SWITCHES = ("faxen", "far_field", "deformation", "strain", "reflection", "sliding")
 
 
 def configs():

@@ -4,6 +4,7 @@ Needs matplotlib (``pip install elastoswim[plot]``)."""
 
 FIGURES = (
     "accuracy_cost",
+    "coefficients",
     "deformed_shape",
     "failure_map",
     "flow_field",

@@ -54,11 +54,19 @@ def _solves(model: PairModel, loads) -> dict:
 
 
 def build(separations=SEPARATIONS, loads=LOADS, error_loads=ERROR_LOADS, fine=FINE, coarse=COARSE,
-          progress=print, path: Path | None = None) -> dict:
+          progress=print, path: Path | None = None, resume: bool = False) -> dict:
     """Every solve of the table (module docstring), with the meshes' sizes and the wall time; written to
-    ``path`` after each separation (a long run that stops keeps what it has done)."""
+    ``path`` after each separation (a long run that stops keeps what it has done). With ``resume``, the
+    separations already in ``path`` (solved with the same loads) are kept and not solved again."""
     start = time.perf_counter()
     entries = []
+    if resume and path is not None and path.exists():
+        done = json.loads(path.read_text())
+        if done["loads"] != [float(s) for s in loads] or done["error_loads"] != [float(s) for s in error_loads]:
+            raise ValueError(f"{path} was solved with other loads; rerun without --resume")
+        entries = [entry for entry in done["entries"] if entry["resolution"] == fine]
+        start -= done["seconds"]
+        separations = [L for L in separations if float(L) not in {entry["L"] for entry in entries}]
 
     def table():
         return dict(description="elastoswim full-order reference: coupled FEM solves (elastoswim/reference/table.py)",
@@ -89,12 +97,13 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description="Regenerate the stored full-order table.")
     parser.add_argument("--out", type=Path, default=DEFAULT_PATH)
     parser.add_argument("--quick", action="store_true", help="two separations, coarse meshes (a smoke test)")
+    parser.add_argument("--resume", action="store_true", help="keep the separations already in --out")
     args = parser.parse_args(argv)
     if args.quick:
         table = build(separations=(4.0, 10.0), loads=(0.05, 0.1), error_loads=(0.1,), fine=0.2, coarse=0.4,
-                      path=args.out)
+                      path=args.out, resume=args.resume)
     else:
-        table = build(path=args.out)
+        table = build(path=args.out, resume=args.resume)
     print(f"wrote {args.out} in {table['seconds']:.0f} s")
 
 
