@@ -255,7 +255,10 @@ def test_gradient_restricted_to_named_leaves():
         es.mean_velocity_grad(p, "ode", wrt=("mass",))
 
 
-@pytest.mark.parametrize("variant, actuation", [("paper", "force"), ("consistent", "force"), ("consistent", "length")])
+@pytest.mark.parametrize("variant, actuation", [
+    ("paper", "force"), ("consistent", "force"),
+    pytest.param("consistent", "length", marks=pytest.mark.slow),  # 30 s of compile: make test-all
+])
 def test_sensitivity_equations_equal_forward_mode_through_the_solver(variant, actuation):
     """mean_velocity_grad's forward mode solves dS/dtau = J S + d rhs/dtheta beside the state; it must be
     the derivative diffrax.ForwardMode gives by differentiating the solver (the same steps)."""
