@@ -13,9 +13,10 @@ in one run (medians over batches of repeats; every compiled program warmed first
 4. the compile time of a new configuration;
 5. the per-call overhead of an eager call of the public entry point (checks, dispatch through
    ``equinox.filter_jit``, which reports a failed check readably, and the warnings) against dispatching
-   the same computation through a plain ``jax.jit`` with static arguments, as before.
+   the same computation through a plain ``jax.jit`` with static arguments, as before;
+6. variant "calibrated" against variant "consistent", method by method (the same code on more monomials).
 
-The SciPy baseline evaluates the same exact velocity polynomials (``swimmer.velocity_monomials``) with
+The SciPy baseline evaluates the same exact velocity polynomials (``couplings.velocity_monomials``) with
 NumPy, in the same state (midpoint displacement, change of L) and units of the period.
 Targets: >= 30x SciPy per solve; sweep <= 1x a single solve per point; (eps, L) gradient
 <= 3x and 32-coefficient gradient <= 6x the forward solve; compile < 3 s.
@@ -170,6 +171,13 @@ def main() -> None:
         factor, t_fn, t_plain = ratio(fn, lambda: plain(params, method="closed", config=closed), repeats)
         print(f"   {name}: {1e6 * t_fn:.0f} us per call = {factor:.2f} x jax.jit with static arguments "
               f"({1e6 * t_plain:.0f} us)")
+
+    print("\n6. variant calibrated (fitted float monomials, degree 6 in f) against consistent, jitted, interleaved")
+    for method in ("closed", "quadrature", "ode"):
+        consistent = jitted(method, es.SwimmerConfig(variant="consistent", actuation="length"))
+        calibrated = jitted(method, es.SwimmerConfig(variant="calibrated", actuation="length"))
+        factor, t_cal, t_con = ratio(lambda: calibrated(params), lambda: consistent(params), repeats)
+        print(f"   {method:>10}: {1e3 * t_cal:.4f} ms = {factor:.2f} x consistent ({1e3 * t_con:.4f} ms)")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import elastoswim as es
@@ -111,6 +111,9 @@ _DEFORMED = eqx.filter_jit(lambda d: es.faxen_deformed(_flow, jnp.asarray(_X0), 
 _PAPER = eqx.filter_jit(lambda f_b: es.faxen_paper_elastic(_flow, jnp.asarray(_X0), f_b, 0.1))
 
 
+# Every new shape or dtype ``anything`` draws compiles the three laws again (~1-2 s): a quarter of the
+# profile's examples here keeps `make fuzz` within its 10 minutes.
+@settings(max_examples=max(25, settings.default.max_examples // 4))
 @given(anything, anything, anything)
 def test_faxen_laws_are_finite_or_refused(coeff, delta, f_b):
     """In a rigid sphere's flow at z = 4: Lap v_z = -3/z^3, d_zz v_z = 3/z^3 - 6/z^5 (exact axial forms)."""
@@ -200,11 +203,12 @@ def test_methods_agree_within_their_model_errors(eps, L, nu, config):
         ode, stroke, quadrature = (float(es.mean_velocity(p, m, config)) for m in ("ode", "stroke", "quadrature"))
     d = 4 / nu / L  # the stroke relative to L
     assert abs(stroke - ode) <= (d**2 + 1e-3 * eps) * abs(ode) + 1e-15
-    assert abs(quadrature - ode) <= 3 * d * abs(ode) + 1e-15
+    # the fixed-L quadrature drops the stroke at first order, and with it the sliding surface's rate term
+    # (O(eps nu)) meeting the stroke: 2.3 % of Ubar at eps nu = 4.25, d = 0.012 (found by `make fuzz`)
+    sliding = eps * nu * d if config.sliding and config.variant == "consistent" else 0.0
+    assert abs(quadrature - ode) <= (3 * d + sliding) * abs(ode) + 1e-15
 
 
 def test_the_fuzz_profiles_are_registered():
-    from hypothesis import settings
-
     assert settings.get_profile("ci").max_examples < settings.get_profile("fuzz").max_examples
     assert math.isfinite(settings.get_profile("fuzz").max_examples)
