@@ -450,20 +450,24 @@ def compare(strained: bool = True, computed: dict | None = None) -> list[str]:
     return problems
 
 
-# The finite-element reference's odd-part fits (docs/reference.md, resolution 0.05): L -> (c1 L^2, c3 L^2).
-REFERENCE_FITS = {4: (0.37738, 0.466), 6: (0.37023, 0.488), 10: (0.37162, 0.500)}
+def reference_fits() -> dict:
+    """The stored full-order table's odd-part fits (``elastoswim.full_order``): L -> (c1 L^2, c3 L^2)."""
+    from elastoswim.full_order import load_table
+
+    parts = sorted(load_table().odd_parts(), key=lambda part: part.L)
+    return {part.L: (part.coefficients[0] * part.L**2, part.coefficients[1] * part.L**2) for part in parts}
 
 
 def reference_comparison(c1, a3):
     """Partial sums of ``L^2 c1`` (through each power) and ``a_3`` beside the reference's fits."""
     lines = []
-    for separation, (c1_fem, c3_fem) in REFERENCE_FITS.items():
+    for separation, (c1_fem, c3_fem) in reference_fits().items():
         sums, total = [], 0.0
         for m in sorted(c1, reverse=True):
             total += float(c1[m]) * separation ** (m + 2)
             sums.append(f"{total:.5f}")
-        lines.append(f"  L = {separation}: L^2 c1 through L^-2 .. L^-6: {', '.join(sums)}  (reference {c1_fem});"
-                     f" L^2 c3: a_3 = {float(a3):.4f}  (reference {c3_fem})")
+        lines.append(f"  L = {separation}: L^2 c1 through L^-2 .. L^-6: {', '.join(sums)}  (reference {c1_fem:.5f});"
+                     f" L^2 c3: a_3 = {float(a3):.4f}  (reference {c3_fem:.4f})")
     return "\n".join(lines)
 
 

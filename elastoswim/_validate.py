@@ -14,7 +14,9 @@ import contextvars
 import functools
 import logging
 import math
+import os
 import re
+import sys
 import warnings
 
 import equinox as eqx
@@ -80,6 +82,14 @@ def require_float64(*values, where: str) -> None:
         dtype = _dtype(value)
         if jnp.issubdtype(dtype, jnp.inexact) and jnp.finfo(dtype).bits < 64:
             raise Float64Required(f"{where}: got a {dtype} input. {_X64_HELP}")
+
+
+def restart_in_float64(argv: list[str], env: dict | None = None) -> None:
+    """For programs (the command line, the figures), never the library: if 64-bit JAX is off, replace this
+    process by ``argv`` started with ``JAX_ENABLE_X64=1`` (and ``env``), so it runs in float64 from its
+    first array, as JAX recommends, and jax.config is never changed at run time."""
+    if not jax.config.read("jax_enable_x64"):
+        os.execve(sys.executable, argv, {**os.environ, **(env or {}), "JAX_ENABLE_X64": "1"})
 
 
 def as_real(value, where: str):

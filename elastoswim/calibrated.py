@@ -24,11 +24,11 @@ import warnings
 from concurrent.futures import ThreadPoolExecutor
 from functools import lru_cache
 
-import jax
 import numpy as np
 
-from ._validate import ModelWarning
+from ._validate import ModelWarning, require_float64
 from .couplings import Monomials
+from .forcing import sine_moment
 from .full_order import FullOrderTable, load_table
 
 # (part, j) -> the powers m of L^-m fitted to the full solution. Each list starts at the first power the
@@ -98,15 +98,11 @@ def _model_coefficients(L: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _outside_any_trace(fn, *args) -> np.ndarray:
     """``fn(*args)`` as float64 NumPy, evaluated on a worker thread: the fit is a constant of the caller's
-    program, and JAX's trace state is per thread, so a caller being traced (jit) does not stage it."""
+    program, and JAX's trace state is per thread, so a caller being traced (jit) does not stage it. The
+    worker sees the process's x64 setting (``Float64Required`` if it is off there)."""
     def run():
-        # The thread starts in the process's global x64 setting; a caller's thread-local context is not
-        # inherited, so it is set here (jax.enable_x64 in recent JAX, jax.experimental's before).
-        enable_x64 = getattr(jax, "enable_x64", None)
-        if enable_x64 is None:
-            from jax.experimental import enable_x64
-        with enable_x64(True):
-            return np.asarray(fn(*args), dtype=np.float64)
+        require_float64(where="variant 'calibrated' (its rigid-pair fit)")
+        return np.asarray(fn(*args), dtype=np.float64)
 
     with ThreadPoolExecutor(max_workers=1) as pool:
         return pool.submit(run).result()
@@ -186,13 +182,12 @@ def warn_outside(L: float, load: float, where: str) -> None:
 
 def fixed_L_mean_velocity(tables: tuple[Monomials, Monomials], eps, L) -> np.ndarray:
     """``Ubar`` for ``f = sin(nu t)`` at fixed L and small stroke from velocity tables ``(U_A, U_B)``
-    (orientation +1): ``sum (c_A + c_B)/2 eps^n <sin^k> L^m``, ``<sin^k> = binom(k, k/2)/2^k`` (k even)."""
+    (orientation +1): ``sum (c_A + c_B)/2 eps^n <sin^k> L^m``, in NumPy (no program to compile per L)."""
     eps, L = np.asarray(eps, dtype=np.float64), np.asarray(L, dtype=np.float64)
     out = np.zeros(np.broadcast_shapes(eps.shape, L.shape))
     for table in tables:
         for (n, k, m), c in table.items():
-            if k % 2 == 0:
-                out = out + float(c) / 2 * eps**n * math.comb(k, k // 2) / 2**k * L**m
+            out = out + float(c) / 2 * eps**n * sine_moment(k) * L**m
     return out
 
 
@@ -217,11 +212,17 @@ def cross_validation(eps=(0.05, 0.1, 0.2), table: FullOrderTable | None = None):
     return table.L, relative
 
 
+def interior(L: np.ndarray) -> np.ndarray:
+    """Mask of the fitted separations strictly inside the fitted range, where leaving one out of the fit
+    and predicting it interpolates."""
+    fitted = L >= FIT_MIN_L
+    return fitted & (L > L[fitted].min()) & (L < L[fitted].max())
+
+
 @lru_cache(maxsize=1)
 def cross_validated_error() -> float:
-    """The largest ``|relative|`` of ``cross_validation()`` at the interior fitted separations (where it
-    interpolates): the calibrated variant's error inside its range, as ``choose_method`` reports it."""
+    """The largest ``|relative|`` of ``cross_validation()`` at the ``interior`` separations: the calibrated
+    variant's error inside its range, as ``choose_method`` reports it."""
     L, relative = cross_validation()
-    fitted = np.isfinite(relative).any(axis=1)
-    interior = fitted & (L > L[fitted].min()) & (L < L[fitted].max())
-    return float(np.nanmax(np.abs(relative[interior]))) if interior.any() else math.inf
+    inside = interior(L)
+    return float(np.nanmax(np.abs(relative[inside]))) if inside.any() else math.inf

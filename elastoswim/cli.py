@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import time
@@ -20,15 +19,6 @@ from pathlib import Path
 METHOD_CHOICES = ("closed", "quadrature", "stroke", "ode")
 # elastoswim.params.SWIMMER_VARIANTS, likewise.
 VARIANT_CHOICES = ("paper", "consistent", "calibrated")
-
-
-def _start_in_float64(argv) -> None:
-    """Re-start this command with ``JAX_ENABLE_X64=1`` if 64-bit JAX is off: the process then starts in
-    float64, as JAX recommends, and jax.config is never changed at run time."""
-    import jax
-
-    if not jax.config.read("jax_enable_x64"):
-        os.execve(sys.executable, [sys.executable, "-m", "elastoswim", *argv], {**os.environ, "JAX_ENABLE_X64": "1"})
 
 
 def _model_arguments(parser, *, method=True) -> None:
@@ -235,7 +225,9 @@ def main(argv=None) -> int:
     """The console entry point (``elastoswim`` and ``python -m elastoswim``)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv)
-    _start_in_float64(argv)
+    from ._validate import restart_in_float64
+
+    restart_in_float64([sys.executable, "-m", "elastoswim", *argv])
     return {"ubar": _ubar, "sweep": _sweep, "optimise": _optimise, "reproduce": _reproduce}[args.command](args)
 
 

@@ -194,6 +194,11 @@ def swimming_coefficients(config: SwimmerConfig, n: int) -> dict[int, Fraction]:
     return {key[2]: (table_a.get(key, 0) + table_b.get(key, 0)) / 2 for key in sorted(keys)}
 
 
+def laurent_sum(coefficients, L):
+    """``sum_m c_m L^m`` of ``{m: c_m}`` (``swimming_coefficients``, ``constants.SWIM_C1``); L any array."""
+    return sum(float(c) * L**m for m, c in coefficients.items())
+
+
 @lru_cache(maxsize=None)
 def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.

@@ -129,19 +129,21 @@ def _truncated_product(a, b, degree):
     return [sum(a[i] * b[j - i] for i in range(j + 1)) for j in range(degree + 1)]
 
 
-def _internal_force_series(params: SwimmerParams, config: SwimmerConfig, degree: int):
+def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
     """``[a_0, ..., a_degree]``, ``f = sum_j a_j y^j`` solving ``s (U_B - U_A)(f) = y`` at the rest separation:
     the reversion of the stroke-rate polynomial ``y = sum_k d_k f^k`` (``d_k = O(eps^(k-1))``, so the
-    truncation at ``y^(order + 1)`` keeps every term of the model's order in eps). Order by order,
+    truncation at the velocity's degree in f, ``order + 1`` of an asymptotic variant, keeps every term of
+    the model's order in eps). Order by order,
     ``a_1 = 1/d_1`` and ``a_n = -[y^n] (sum_(k>=2) d_k f^k) / d_1``, whose right side needs only a_1..a_(n-1)."""
     table_a, table_b = velocity_monomials(config)
     stroke = _stroke_rate(table_a, table_b, config.orientation)
-    d = _in_powers_of_f(stroke, params.eps, params.L, velocity_degree(config))
+    degree = velocity_degree(config)
+    d = _in_powers_of_f(stroke, params.eps, params.L, degree)
     zero = jnp.zeros_like(d[1])
     series = [zero, 1 / d[1]] + [zero] * (degree - 1)
     for n in range(2, degree + 1):
         power, rest = list(series), zero
-        for k in range(2, min(n, len(d) - 1) + 1):
+        for k in range(2, n + 1):
             power = _truncated_product(power, series, n)  # f^k as a series in y, through y^n
             rest = rest + d[k] * power[n]
         series[n] = -rest / d[1]
@@ -157,10 +159,10 @@ def _closed(params, config):
                      jnp.zeros_like(params.L)) for table in (midpoint, stroke_rate)]
         return means[0], means[1]
     # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j.
-    degree = velocity_degree(config) if config.variant == "calibrated" else config.order + 1
-    force = _internal_force_series(params, config, degree)
+    degree = velocity_degree(config)
+    force = _internal_force_series(params, config)
     power, velocity = [jnp.ones_like(params.L)] + [jnp.zeros_like(params.L)] * degree, [jnp.zeros_like(params.L)] * (degree + 1)
-    for w in _in_powers_of_f(midpoint, params.eps, params.L, velocity_degree(config))[1:degree + 1]:
+    for w in _in_powers_of_f(midpoint, params.eps, params.L, degree)[1:]:
         power = _truncated_product(power, force, degree)  # f^k as a series in y
         velocity = [v + w * q for v, q in zip(velocity, power)]
     moments = forcing_moments(params, config)

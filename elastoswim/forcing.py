@@ -47,6 +47,11 @@ def _eager_frequency(nu, where: str):
     return nu
 
 
+def sine_moment(k: int) -> float:
+    """``<sin^k>`` over a period: ``binom(k, k/2) / 2^k`` for even k, zero for odd k."""
+    return math.comb(k, k // 2) / 2**k if k % 2 == 0 else 0.0
+
+
 class AbstractForcing(eqx.Module):
     """A zero-mean periodic profile of frequency ``nu`` (an array leaf): the interface of every forcing."""
 
@@ -119,8 +124,8 @@ class Sinusoid(AbstractForcing):
         return float(np.abs(self.amplitude))
 
     def moments(self, degree: int, points: int = 0):
-        """``<sin^k> = binom(k, k/2) / 2^k`` for even k, exactly zero for odd k (no quadrature)."""
-        exact = [math.comb(k, k // 2) / 2**k if k % 2 == 0 else 0.0 for k in range(degree + 1)]
+        """``amplitude^k <sin^k>``, k = 0..degree, exactly (``sine_moment``; no quadrature)."""
+        exact = [sine_moment(k) for k in range(degree + 1)]
         return self.amplitude ** jnp.arange(degree + 1) * jnp.asarray(exact)
 
     def failures(self):

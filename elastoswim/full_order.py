@@ -16,12 +16,13 @@
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
+
+from .forcing import sine_moment
 
 TABLE = Path(__file__).parent / "reference" / "table.json"
 # Odd powers fitted to the midpoint's odd part in s (c1, c3, c5): the data reach s ~ 0.2-0.24, where
@@ -45,8 +46,7 @@ class OddPart:
     def mean_velocity(self, eps):
         """``Ubar`` for ``f = sin(nu t)`` at fixed L: ``sum_k c_(2k+1) eps^(2k+1) <sin^(2k+2)>``."""
         eps = np.asarray(eps, dtype=np.float64)
-        return sum(c * eps ** (2 * k + 1) * math.comb(2 * k + 2, k + 1) / 4 ** (k + 1)
-                   for k, c in enumerate(self.coefficients))
+        return sum(c * eps ** (2 * k + 1) * sine_moment(2 * k + 2) for k, c in enumerate(self.coefficients))
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ import numpy as np
 from . import sphere
 from ._validate import DriftWarning
 from .constants import PAPER, STRESSLET3_PAPER
-from .couplings import swimming_coefficients
+from .couplings import laurent_sum, swimming_coefficients
 from .cycle import mean_velocity
 from .faxen import faxen_paper_elastic
 from .fields import fluid_velocity_term, surface_radius
@@ -127,7 +127,7 @@ def paper_table() -> list[dict]:
 
 def full_order_section() -> tuple[list[str], dict]:
     """The verdict of the full-order table (``elastoswim.full_order``): markdown lines and their data."""
-    from .calibrated import FIT_MIN_L, cross_validation
+    from .calibrated import FIT_MIN_L, cross_validation, interior
     from .full_order import compare, load_table
 
     table = load_table()
@@ -146,8 +146,7 @@ def full_order_section() -> tuple[list[str], dict]:
         "|---|---|---|---|---|---|---|",
     ]
     _, left_out = cross_validation(eps=comparison.eps, table=table)
-    fitted = np.isfinite(left_out).any(axis=1)
-    interior = fitted & (table.L > table.L[fitted].min()) & (table.L < table.L[fitted].max())
+    inside = interior(table.L)
     for i in order:
         for j, e in enumerate(comparison.eps):
             full, error = comparison.full[i, j], comparison.error[i, j]
@@ -172,7 +171,7 @@ def full_order_section() -> tuple[list[str], dict]:
         f"{consistent.min():.1e} to {consistent.max():.1e}, variant `paper` by {paper.min():.2f} to {paper.max():.2f} "
         "(its O(eps^3/L^2) law misses the leading order). Variant `calibrated` (the consistent model with the "
         "powers of 1/L it does not derive fitted to this table, `elastoswim.calibrated`), fitted without the L "
-        f"it is judged at, is off by at most {np.nanmax(np.abs(left_out[interior])):.1e} "
+        f"it is judged at, is off by at most {np.nanmax(np.abs(left_out[inside])):.1e} "
         f"at the interior separations of its fitted range (L >= {FIT_MIN_L:g}; at the ends it extrapolates). "
         "Where each asymptotic variant "
         "is within 1 % and 10 % of the full solution (its error bar counted against it), as (L, eps):",
@@ -184,7 +183,7 @@ def full_order_section() -> tuple[list[str], dict]:
     model = {n: swimming_coefficients(SwimmerConfig(variant="consistent"), n) for n in (1, 3)}
 
     def model_l2(n, L):  # L^2 c_n(L) of the consistent model's velocity tables
-        return sum(float(c) * L ** (m + 2) for m, c in model[n].items())
+        return laurent_sum(model[n], L) * L**2
 
     lines += ["", "The odd part of the midpoint velocity in s = eps f, `c1 s + c3 s^3 + c5 s^5`, per L, beside the "
               "consistent model's (`c1` exact through 1/L^6, `c3` through 1/L^2: `L^2 c3 -> a_3 = 82533/161728`; "

@@ -14,7 +14,7 @@ import pytest
 
 import elastoswim as es
 from elastoswim import calibrated, rigid_pair
-from elastoswim.couplings import merge, swimming_coefficients, velocity_monomials
+from elastoswim.couplings import laurent_sum, merge, swimming_coefficients, velocity_monomials
 from elastoswim.full_order import load_table
 
 CALIBRATED = es.SwimmerConfig(variant="calibrated", sliding=False)
@@ -77,8 +77,7 @@ def test_cross_validation_beats_the_consistent_model_inside_the_range():
     model = velocity_monomials(CONSISTENT)
     full, _ = TABLE.mean_velocity(np.array([0.05, 0.1, 0.2]))
     consistent = calibrated.fixed_L_mean_velocity(model, np.array([0.05, 0.1, 0.2])[None, :], TABLE.L[:, None]) / full - 1
-    fitted = L >= calibrated.FIT_MIN_L
-    interior = fitted & (L > L[fitted].min()) & (L < L.max())
+    interior = calibrated.interior(L)
     assert interior.sum() >= 3
     assert np.nanmax(np.abs(relative[interior])) < 3e-4
     assert np.all(np.nanmax(np.abs(relative[interior]), axis=1) < np.nanmax(np.abs(consistent[interior]), axis=1))
@@ -107,8 +106,7 @@ def test_far_away_calibrated_is_the_consistent_model():
     Ls = np.array([20.0, 40.0, 80.0, 160.0])
     for n, rate in ((1, -4.5), (3, -0.9)):
         asymptotic, fitted = swimming_coefficients(CONSISTENT, n), swimming_coefficients(CALIBRATED, n)
-        relative = [abs(sum(float(c) * L**m for m, c in fitted.items())
-                        / sum(float(c) * L**m for m, c in asymptotic.items()) - 1) for L in Ls]
+        relative = [abs(laurent_sum(fitted, L) / laurent_sum(asymptotic, L) - 1) for L in Ls]
         assert np.polyfit(np.log(Ls), np.log(relative), 1)[0] < rate
 
 

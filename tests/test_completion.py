@@ -11,7 +11,7 @@ import pytest
 
 from elastoswim import SwimmerConfig
 from elastoswim.constants import SWIM_A3, SWIM_C1
-from elastoswim.couplings import swimming_coefficients
+from elastoswim.couplings import laurent_sum, swimming_coefficients
 from elastoswim.full_order import load_table
 
 CONSISTENT = SwimmerConfig(variant="consistent")
@@ -41,7 +41,7 @@ def test_each_order_of_c1_brings_the_model_closer_to_the_full_solution():
     residuals = []
     for part in FAR:
         c1 = part.coefficients[0]
-        sums = [sum(float(c) * part.L**m for m, c in SWIM_C1.items() if m >= top) for top in (-2, -4, -5, -6)]
+        sums = [laurent_sum({m: c for m, c in SWIM_C1.items() if m >= top}, part.L) for top in (-2, -4, -5, -6)]
         residual = np.abs(c1 - np.array(sums))
         assert residual[3] < residual[2] < residual[1]
         assert residual[3] < residual[0]

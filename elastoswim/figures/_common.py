@@ -1,31 +1,32 @@
 """What every figure shares: its command line, float64, and where figures go.
 
 Each figure module has ``main(argv)``; run it as a program (``python -m elastoswim.figures.<name>``, the
-scripts in ``experiments/``, or ``elastoswim reproduce``). Only a program switches x64 on for its own
-process (``run_as_program``); ``main`` called from a library session requires x64 and changes nothing.
+scripts in ``experiments/``, or ``elastoswim reproduce``). A program starts in float64 (``run_as_program``
+re-starts it with ``JAX_ENABLE_X64=1``); ``main`` called from a library session requires x64 and changes
+nothing. jax.config is never changed.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 from functools import lru_cache
 from pathlib import Path
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 import elastoswim as es
-from elastoswim._validate import require_float64
+from elastoswim._validate import require_float64, restart_in_float64
 
 
 def run_as_program(main) -> None:
-    """``main()`` in a process of its own: float64 on before any array exists (and for the processes it
-    spawns, through the environment), and a non-interactive matplotlib backend."""
+    """``main()`` in a process of its own, started in float64 (re-started with ``JAX_ENABLE_X64=1`` if it
+    was not: the environment carries it to the processes it spawns) and with a non-interactive
+    matplotlib backend."""
+    restart_in_float64([sys.executable, *sys.orig_argv[1:]], {"MPLBACKEND": os.environ.get("MPLBACKEND", "Agg")})
     os.environ.setdefault("MPLBACKEND", "Agg")
-    os.environ["JAX_ENABLE_X64"] = "1"
-    jax.config.update("jax_enable_x64", True)
     main()
 
 

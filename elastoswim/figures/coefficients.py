@@ -13,15 +13,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from elastoswim.constants import SWIM_A3, SWIM_C1
-from elastoswim.couplings import swimming_coefficients
+from elastoswim.couplings import laurent_sum, swimming_coefficients
 from elastoswim.full_order import load_table
 from elastoswim.params import SwimmerConfig
 
 from ._common import parse_args, run_as_program, save
-
-
-def laurent(coefficients: dict, L):
-    return sum(float(c) * L**m for m, c in coefficients.items())
 
 
 def main(argv=None) -> None:
@@ -38,21 +34,21 @@ def main(argv=None) -> None:
     ax1.plot(L_fem, c1_fem * L_fem**2, "ko", ms=5, label="full solution")
     for top, colour in zip((-2, -4, -5, -6), plt.cm.Blues(np.linspace(0.4, 1.0, 4)), strict=True):
         partial = {m: c for m, c in SWIM_C1.items() if m >= top}
-        ax1.plot(L, laurent(partial, L) * L**2, color=colour, lw=1.2, label=f"consistent through $L^{{{top}}}$")
-        err.loglog(L_fem, np.abs(laurent(partial, L_fem) / c1_fem - 1), "-o", ms=3, color=colour,
+        ax1.plot(L, laurent_sum(partial, L) * L**2, color=colour, lw=1.2, label=f"consistent through $L^{{{top}}}$")
+        err.loglog(L_fem, np.abs(laurent_sum(partial, L_fem) / c1_fem - 1), "-o", ms=3, color=colour,
                    label=f"c1 through $L^{{{top}}}$")
-    ax1.plot(L, laurent(calibrated[1], L) * L**2, "--", color="C1", label="calibrated")
+    ax1.plot(L, laurent_sum(calibrated[1], L) * L**2, "--", color="C1", label="calibrated")
     ax1.set_ylabel(r"$c_1 L^2$")
     ax3.plot(L_fem, c3_fem * L_fem**2, "ko", ms=5, label="full solution")
     ax3.axhline(float(SWIM_A3), color="C0", lw=0.8, ls=":", label=r"$a_3 = 82533/161728$")
-    ax3.plot(L, laurent(consistent[3], L) * L**2, color="C0", label="consistent")
-    ax3.plot(L, laurent(calibrated[3], L) * L**2, "--", color="C1", label="calibrated")
+    ax3.plot(L, laurent_sum(consistent[3], L) * L**2, color="C0", label="consistent")
+    ax3.plot(L, laurent_sum(calibrated[3], L) * L**2, "--", color="C1", label="calibrated")
     ax3.set_ylabel(r"$c_3 L^2$")
     for name, colour, style in (("consistent", "C0", "-s"), ("calibrated", "C1", "--s")):
         model = consistent if name == "consistent" else calibrated
-        err.loglog(L_fem, np.abs(laurent(model[3], L_fem) / c3_fem - 1), style, ms=3, color=colour,
+        err.loglog(L_fem, np.abs(laurent_sum(model[3], L_fem) / c3_fem - 1), style, ms=3, color=colour,
                    label=f"c3 {name}")
-    err.loglog(L_fem, np.abs(laurent(calibrated[1], L_fem) / c1_fem - 1), "--o", ms=3, color="C1",
+    err.loglog(L_fem, np.abs(laurent_sum(calibrated[1], L_fem) / c1_fem - 1), "--o", ms=3, color="C1",
                label="c1 calibrated (in the fit)")
     for ax in (ax1, ax3):
         ax.set_xscale("log")
