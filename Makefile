@@ -9,7 +9,7 @@ OUT ?= out
 
 MIN_VENV := .venv-min
 
-.PHONY: test test-all test-min fuzz reproduce reproduce-quick reference wheel-check derive docs constraints clean
+.PHONY: lint test test-all test-min fuzz reproduce reproduce-quick reference wheel-check derive docs constraints clean
 
 # Installs pinned to the versions CI runs with (constraints/ci.txt; `make constraints` regenerates it).
 $(STAMP): pyproject.toml constraints/ci.txt
@@ -17,6 +17,12 @@ $(STAMP): pyproject.toml constraints/ci.txt
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints/ci.txt -e ".[test,reference]"
 	touch $(STAMP)
+
+# ruff's rules and format (pyproject.toml [tool.ruff]), at the version CI pins.
+lint: $(STAMP)
+	$(BIN)/python -m pip install --quiet -c constraints/ci.txt -e ".[lint]"
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadfile -m "not slow"

@@ -31,7 +31,7 @@ import time
 
 os.environ.setdefault("JAX_ENABLE_X64", "1")
 
-import jax  # noqa: E402
+import jax
 
 jax.config.update("jax_enable_x64", True)
 
@@ -52,7 +52,9 @@ def scipy_mean_velocity(eps, rest, nu, config, rtol, atol):
     tables = []
     for table in velocity_monomials(config):
         keys = sorted(table)
-        tables.append((np.array([float(table[k]) for k in keys]), *(np.array([k[i] for k in keys]) for i in range(3))))
+        tables.append(
+            (np.array([float(table[k]) for k in keys]), *(np.array([k[i] for k in keys]) for i in range(3)))
+        )
     s = config.orientation
     period = 2 * np.pi / nu
 
@@ -92,8 +94,11 @@ def ratio(fn, baseline, repeats, batches=9):
     jax.block_until_ready(fn())
     jax.block_until_ready(baseline())
     pairs = [(batch(fn, repeats)[0], batch(baseline, repeats)[0]) for _ in range(batches)]
-    return (statistics.median(a / b for a, b in pairs), statistics.median(a for a, _ in pairs),
-            statistics.median(b for _, b in pairs))
+    return (
+        statistics.median(a / b for a, b in pairs),
+        statistics.median(a for a, _ in pairs),
+        statistics.median(b for _, b in pairs),
+    )
 
 
 def jitted(method, config):
@@ -107,32 +112,48 @@ def main() -> None:
     args = parser.parse_args()
     repeats = 20 if args.quick else 200
     params = es.SwimmerParams(EPS, L, es.Sinusoid(NU))
-    reference = float(es.mean_velocity(params, "ode", es.SwimmerConfig(solver="dopri8", rtol=1e-13, atol=1e-16)))
+    reference = float(
+        es.mean_velocity(params, "ode", es.SwimmerConfig(solver="dopri8", rtol=1e-13, atol=1e-16))
+    )
     print(f"reference Ubar = {reference:.12e} (dopri8, rtol 1e-13); eps = {EPS}, L = {L}, nu = {NU}\n")
 
     print("1. one ODE mean velocity, same tolerance (atol = 1e-3 rtol)")
-    print(f"{'solver':>8} {'rtol':>7} {'elastoswim ms':>14} {'error':>9} {'SciPy ms':>9} {'error':>9} {'speed-up':>9}")
+    print(
+        f"{'solver':>8} {'rtol':>7} {'elastoswim ms':>14} {'error':>9} {'SciPy ms':>9} {'error':>9} {'speed-up':>9}"
+    )
     runs = {}  # (who, solver, rtol) -> (seconds, error)
     for solver in ("tsit5", "dopri8"):
         for rtol in RTOLS:
             config = es.SwimmerConfig(solver=solver, rtol=rtol, atol=rtol * 1e-3)
             solve = jitted("ode", config)
-            t_jax, u_jax = timed(lambda: solve(params), repeats)
+            t_jax, u_jax = timed(lambda solve=solve: solve(params), repeats)
             runs[("elastoswim", solver, rtol)] = (t_jax, abs(float(u_jax) / reference - 1))
             if solver == "dopri8":
-                t_np, u_np = timed(lambda r=rtol: scipy_mean_velocity(EPS, L, NU, config, r, r * 1e-3), max(repeats // 20, 3), 3)
+                t_np, u_np = timed(
+                    lambda r=rtol, c=config: scipy_mean_velocity(EPS, L, NU, c, r, r * 1e-3),
+                    max(repeats // 20, 3),
+                    3,
+                )
                 runs[("scipy", "DOP853", rtol)] = (t_np, abs(u_np / reference - 1))
-                print(f"{solver:>8} {rtol:7.0e} {1e3 * t_jax:14.3f} {runs[('elastoswim', solver, rtol)][1]:9.1e} "
-                      f"{1e3 * t_np:9.2f} {runs[('scipy', 'DOP853', rtol)][1]:9.1e} {t_np / t_jax:8.0f}x")
+                print(
+                    f"{solver:>8} {rtol:7.0e} {1e3 * t_jax:14.3f} {runs[('elastoswim', solver, rtol)][1]:9.1e} "
+                    f"{1e3 * t_np:9.2f} {runs[('scipy', 'DOP853', rtol)][1]:9.1e} {t_np / t_jax:8.0f}x"
+                )
             else:
-                print(f"{solver:>8} {rtol:7.0e} {1e3 * t_jax:14.3f} {runs[('elastoswim', solver, rtol)][1]:9.1e}")
+                print(
+                    f"{solver:>8} {rtol:7.0e} {1e3 * t_jax:14.3f} {runs[('elastoswim', solver, rtol)][1]:9.1e}"
+                )
     print("\n   same measured accuracy: the cheapest setting of each with error below the target")
     for target in TARGETS:
-        ours = min(((t, k) for k, (t, e) in runs.items() if k[0] == "elastoswim" and e <= target), default=None)
+        ours = min(
+            ((t, k) for k, (t, e) in runs.items() if k[0] == "elastoswim" and e <= target), default=None
+        )
         theirs = min(((t, k) for k, (t, e) in runs.items() if k[0] == "scipy" and e <= target), default=None)
         if ours and theirs:
-            print(f"   error <= {target:.0e}: elastoswim {ours[1][1]} rtol {ours[1][2]:.0e} {1e3 * ours[0]:.3f} ms, "
-                  f"SciPy rtol {theirs[1][2]:.0e} {1e3 * theirs[0]:.2f} ms: {theirs[0] / ours[0]:.0f}x")
+            print(
+                f"   error <= {target:.0e}: elastoswim {ours[1][1]} rtol {ours[1][2]:.0e} {1e3 * ours[0]:.3f} ms, "
+                f"SciPy rtol {theirs[1][2]:.0e} {1e3 * theirs[0]:.2f} ms: {theirs[0] / ours[0]:.0f}x"
+            )
 
     config = es.SwimmerConfig()
     solve = jitted("ode", config)
@@ -140,21 +161,30 @@ def main() -> None:
     print("\n2. sweeps (default config: tsit5, rtol 1e-10) against single solves, interleaved")
     for n in (64, 1024):
         grid = {"eps": np.linspace(0.01, 0.2, n)}
-        factor, t_sweep, t_single = ratio(lambda g=grid: es.sweep(ode, params, g), lambda: solve(params), 1, 5)
-        print(f"   sweep of {n} points (eps): {1e3 * t_sweep / n:.4f} ms per point = {factor / n:.2f} x a single solve "
-              f"({1e3 * t_single:.3f} ms)")
+        factor, t_sweep, t_single = ratio(
+            lambda g=grid: es.sweep(ode, params, g), lambda: solve(params), 1, 5
+        )
+        print(
+            f"   sweep of {n} points (eps): {1e3 * t_sweep / n:.4f} ms per point = {factor / n:.2f} x a single solve "
+            f"({1e3 * t_single:.3f} ms)"
+        )
 
     print("\n3. gradients against the forward solve of the same parameters, interleaved")
     grad_eps_L = jax.jit(lambda p: es.mean_velocity_grad(p, "ode", config, wrt=("eps", "L")))
     factor, t_forward, t_single = ratio(lambda: grad_eps_L(params), lambda: solve(params), repeats)
-    print(f"   dUbar/d(eps, L), forward mode (sensitivity equations): {1e3 * t_forward:.3f} ms = {factor:.2f} x "
-          f"({1e3 * t_single:.3f} ms)")
+    print(
+        f"   dUbar/d(eps, L), forward mode (sensitivity equations): {1e3 * t_forward:.3f} ms = {factor:.2f} x "
+        f"({1e3 * t_single:.3f} ms)"
+    )
     fourier = es.SwimmerParams(EPS, L, es.Fourier(NU, jnp.zeros(16), jnp.zeros(16).at[0].set(1.0)))
-    grad_coefficients = jax.jit(lambda p: es.mean_velocity_grad(p, "ode", config, mode="reverse",
-                                                                wrt=("forcing.cos", "forcing.sin")))
+    grad_coefficients = jax.jit(
+        lambda p: es.mean_velocity_grad(p, "ode", config, mode="reverse", wrt=("forcing.cos", "forcing.sin"))
+    )
     factor, t_reverse, t_fourier = ratio(lambda: grad_coefficients(fourier), lambda: solve(fourier), repeats)
-    print(f"   gradient w.r.t. 32 Fourier coefficients, reverse mode: {1e3 * t_reverse:.3f} ms = {factor:.2f} x "
-          f"the forward solve ({1e3 * t_fourier:.3f} ms, 16 harmonics)")
+    print(
+        f"   gradient w.r.t. 32 Fourier coefficients, reverse mode: {1e3 * t_reverse:.3f} ms = {factor:.2f} x "
+        f"the forward solve ({1e3 * t_fourier:.3f} ms, 16 harmonics)"
+    )
 
     fresh = es.SwimmerConfig(rtol=1.234e-10)
     start = time.perf_counter()
@@ -166,17 +196,23 @@ def main() -> None:
 
     plain = jax.jit(_rates, static_argnames=("method", "config"))
     closed = es.SwimmerConfig(actuation="length")  # no drift: no DriftWarning in the loop
-    for name, fn in (("filter_jit (now)", lambda: _rates_jit(params, "closed", closed)),
-                     ("public mean_velocity", lambda: es.mean_velocity(params, "closed", closed))):
+    for name, fn in (
+        ("filter_jit (now)", lambda: _rates_jit(params, "closed", closed)),
+        ("public mean_velocity", lambda: es.mean_velocity(params, "closed", closed)),
+    ):
         factor, t_fn, t_plain = ratio(fn, lambda: plain(params, method="closed", config=closed), repeats)
-        print(f"   {name}: {1e6 * t_fn:.0f} us per call = {factor:.2f} x jax.jit with static arguments "
-              f"({1e6 * t_plain:.0f} us)")
+        print(
+            f"   {name}: {1e6 * t_fn:.0f} us per call = {factor:.2f} x jax.jit with static arguments "
+            f"({1e6 * t_plain:.0f} us)"
+        )
 
-    print("\n6. variant calibrated (fitted float monomials, degree 6 in f) against consistent, jitted, interleaved")
+    print(
+        "\n6. variant calibrated (fitted float monomials, degree 6 in f) against consistent, jitted, interleaved"
+    )
     for method in ("closed", "quadrature", "ode"):
         consistent = jitted(method, es.SwimmerConfig(variant="consistent", actuation="length"))
         calibrated = jitted(method, es.SwimmerConfig(variant="calibrated", actuation="length"))
-        factor, t_cal, t_con = ratio(lambda: calibrated(params), lambda: consistent(params), repeats)
+        factor, t_cal, t_con = ratio(lambda c=calibrated: c(params), lambda c=consistent: c(params), repeats)
         print(f"   {method:>10}: {1e3 * t_cal:.4f} ms = {factor:.2f} x consistent ({1e3 * t_con:.4f} ms)")
 
 

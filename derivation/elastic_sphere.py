@@ -24,16 +24,16 @@ from __future__ import annotations
 
 import sys
 from fractions import Fraction
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import sympy as sp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from shape_modes import C as C_sym  # noqa: E402
-from shape_modes import derive_rigid, pressure, solve_flow, to_poly  # noqa: E402
-from shape_modes import r as r_sym  # noqa: E402
+from shape_modes import C as C_sym
+from shape_modes import derive_rigid, pressure, solve_flow, to_poly
+from shape_modes import r as r_sym
 
 x, y, z = sp.symbols("x y z", real=True)
 XYZ = (x, y, z)
@@ -93,7 +93,9 @@ def cartesian_from_spherical(v_r, v_th_over_sin):
 
 
 def poly_to_sympy(poly):
-    return sum(sp.Rational(c.numerator, c.denominator) * r_sym**m * C_sym**n for (m, n), c in poly.terms.items())
+    return sum(
+        sp.Rational(c.numerator, c.denominator) * r_sym**m * C_sym**n for (m, n), c in poly.terms.items()
+    )
 
 
 def ball_integral(expr):
@@ -152,7 +154,7 @@ def _compositions(total):
         return
     for first in range(1, total + 1):
         for rest in _compositions(total - first):
-            yield (first,) + rest
+            yield (first, *rest)
 
 
 def taylor_at_deformed(fields, u, order, shape):
@@ -180,7 +182,9 @@ def solve_fluid(fluids, u, order):
     a, b = vector_on_sphere(W)
     top = max(sp.Poly(a, z).degree(), sp.Poly(b, z).degree(), 0) + 3
     a_C, b_C = a.subs(z, C_sym), b.subs(z, C_sym)
-    v_r, v_th, U = solve_flow(lambda U: U * C_sym - (a_C + b_C * C_sym), lambda U: -U + b_C, top, unknown_translation=True)
+    v_r, v_th, U = solve_flow(
+        lambda U: U * C_sym - (a_C + b_C * C_sym), lambda U: -U + b_C, top, unknown_translation=True
+    )
     return Fluid.from_spherical(v_r, v_th, pressure(v_r, v_th, top), U)
 
 
@@ -197,8 +201,8 @@ def solve_solid(us, qs, fluids, order, balance, body_force=True, degree=None):
     ``body_force=False`` drops b (for the response to an ambient flow alone, which is force-free).
     """
     u_n, q_n, unknowns = axisymmetric_ansatz(degree or 2 * order + 1, f"c{order}")
-    us = us + [u_n]
-    qs = qs + [q_n]
+    us = [*us, u_n]
+    qs = [*qs, q_n]
     G = [None] + [grad_vector(u) for u in us[1:]]
     I = sp.eye(3)
     zero = sp.zeros(3, 3)
@@ -207,11 +211,11 @@ def solve_solid(us, qs, fluids, order, balance, body_force=True, degree=None):
     for m in range(1, order + 1):
         Finv.append(-sum((G[k] * Finv[m - k] for k in range(1, m + 1)), zero))
     FinvT = [M.T for M in Finv]
-    Fs = [I] + G[1:]
+    Fs = [I, *G[1:]]
     equations = []
     if balance == "piola":
         # P = F - q F^-T with q = p + 1 (q_0 = 1).
-        qfull = [sp.Integer(1)] + qs[1:]
+        qfull = [sp.Integer(1), *qs[1:]]
         P = Fs[order] - series_product(qfull, FinvT, order, zero) if order else zero
         stress = P
     else:
@@ -244,7 +248,9 @@ def solve_solid(us, qs, fluids, order, balance, body_force=True, degree=None):
         sigma1 = -qs[1] * I + G[1] + G[1].T
         s2 = paper_shape(us, 2)
         for solid_part, fluid_part in zip(
-            _paper_perturbed_traction(stress, sigma1, s2), _paper_perturbed_traction(fluids[2].stress, fluids[0].stress, s2)
+            _paper_perturbed_traction(stress, sigma1, s2),
+            _paper_perturbed_traction(fluids[2].stress, fluids[0].stress, s2),
+            strict=True,
         ):
             equations += polynomial_equations(solid_part - fluid_part, (z,))
     if balance == "paper" and order == 3:
@@ -320,7 +326,7 @@ def surface_shape(us, order):
 # ----------------------------------------------------------------------------- driver
 
 
-@lru_cache(maxsize=None)
+@cache
 def derive(balance: str = "piola", orders: int = ORDERS):
     us, qs, fluids = [None], [None], [rigid_fluid()]
     for n in range(1, orders + 1):
@@ -378,11 +384,15 @@ def derived_constants(orders: int = ORDERS, balance: str = "piola"):
     the shapes of the paper's own geometric relations (which omit the angle shift at O(eps^3)).
     """
     result = derive(balance, orders)
-    solid = {n: spherical_fields(result["displacement"][n], result["pressure"][n]) for n in range(1, orders + 1)}
+    solid = {
+        n: spherical_fields(result["displacement"][n], result["pressure"][n]) for n in range(1, orders + 1)
+    }
     shapes = {n: to_poly(result["shape"][n]) for n in range(2, orders + 1)}
     out = {"solid": solid, "shape": shapes, "velocity2": Fraction(str(result["fluid"][2].translation))}
     if balance == "paper":
-        out["paper_shape"] = {n: to_poly(paper_shape(result["displacement"], n).subs(z, C_sym)) for n in range(2, orders + 1)}
+        out["paper_shape"] = {
+            n: to_poly(paper_shape(result["displacement"], n).subs(z, C_sym)) for n in range(2, orders + 1)
+        }
     return out
 
 
@@ -404,7 +414,9 @@ def compare(orders: int = ORDERS) -> list[str]:
     # The paper's fields with the exact geometry (the angle shift kept) give the s^(3) of docs/physics.md 1.2.
     exact = derived_constants(orders, "paper")["shape"].get(3)
     if orders >= 3 and exact != constants.SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT:
-        problems.append(f"[paper] exact s^(3) of the paper's fields {exact} differs from docs/physics.md section 1.2")
+        problems.append(
+            f"[paper] exact s^(3) of the paper's fields {exact} differs from docs/physics.md section 1.2"
+        )
     return problems
 
 
@@ -412,10 +424,12 @@ if __name__ == "__main__":
     if "--emit" in sys.argv:
         for n, fields in derived_constants()["solid"].items():
             print(f"    {n}: (")
-            for name, poly in zip(("u_r", "u_theta/sin", "p_s"), fields):
+            for name, poly in zip(("u_r", "u_theta/sin", "p_s"), fields, strict=True):
                 print(f"        {poly_source(poly)},  # {name}")
             print("    ),")
         sys.exit(0)
     problems = compare()
-    print("\n".join(problems) or "the derivation reproduces elastoswim.constants (both variants, to O(eps^3))")
+    print(
+        "\n".join(problems) or "the derivation reproduces elastoswim.constants (both variants, to O(eps^3))"
+    )
     sys.exit(1 if problems else 0)

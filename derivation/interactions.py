@@ -21,8 +21,8 @@ import sympy as sp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import elastic_sphere as solid  # noqa: E402
-from shape_modes import C, derive_rigid, pressure, r, solve_flow  # noqa: E402
+import elastic_sphere as solid
+from shape_modes import C, derive_rigid, pressure, r, solve_flow
 
 L = sp.Symbol("L", positive=True)
 P = sp.legendre
@@ -32,7 +32,9 @@ def strain_translation(n: int):
     """``G_n``: velocity per ``a E_zz`` of the force-free body ``r = 1 + a P_n`` in pure strain."""
     # O(a^0): the sphere at rest in the strain; disturbance with v_d = -v_strain on r = 1.
     strain_r, strain_th = r * P(2, C), -sp.Rational(3, 2) * r * C  # (v_r, v_theta/sin) of the strain
-    d_r, d_th, _ = solve_flow(lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False)
+    d_r, d_th, _ = solve_flow(
+        lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False
+    )
     slope_r = sp.diff(strain_r + d_r, r).subs(r, 1)
     slope_th = sp.diff(strain_th + d_th, r).subs(r, 1)
     # O(a): v1 + a P_n d(v0)/dr = U e_z on r = 1, no Stokeslet (force-free).
@@ -57,8 +59,13 @@ def _taylor(expr, degree):
         for j in range(degree + 1 - i):
             for k in range(degree + 1 - i - j):
                 derivative = sp.diff(expr, X[0], i, X[1], j, X[2], k).subs(origin)
-                out += sp.simplify(derivative) * X[0] ** i * X[1] ** j * X[2] ** k / (
-                    sp.factorial(i) * sp.factorial(j) * sp.factorial(k))
+                out += (
+                    sp.simplify(derivative)
+                    * X[0] ** i
+                    * X[1] ** j
+                    * X[2] ** k
+                    / (sp.factorial(i) * sp.factorial(j) * sp.factorial(k))
+                )
     return sp.expand(out)
 
 
@@ -106,7 +113,14 @@ def _rigid_then_elastic(ambient_v, ambient_p, degree):
 def _truncate(expr, keep):
     """Drop powers of 1/L beyond ``L^-keep`` (the Taylor degree leaves them incomplete)."""
     expr = sp.expand(expr)
-    return sum((term for term in sp.Add.make_args(expr) if sp.degree(term.subs(L, 1 / sp.Symbol("h")), sp.Symbol("h")) <= keep), sp.Integer(0))
+    return sum(
+        (
+            term
+            for term in sp.Add.make_args(expr)
+            if sp.degree(term.subs(L, 1 / sp.Symbol("h")), sp.Symbol("h")) <= keep
+        ),
+        sp.Integer(0),
+    )
 
 
 def squirmer():
@@ -116,19 +130,24 @@ def squirmer():
 
 def compare(ambient: bool = True) -> list[str]:
     """Differences between these derivations and ``elastoswim.constants`` (empty when they agree)."""
-    from elastoswim import constants
     from shape_modes import to_poly
+
+    from elastoswim import constants
 
     problems = []
     for n, G in constants.STRAIN_TRANSLATION.items():
         if strain_translation(n) != sp.Rational(G.numerator, G.denominator):
             problems.append(f"G_{n} = {strain_translation(n)} differs from {G}")
     v_r, v_th, U = squirmer()
-    if (to_poly(v_r), to_poly(v_th)) != (constants.SQUIRMER_VR, constants.SQUIRMER_VTH) or U != sp.Rational(2, 3):
+    if (to_poly(v_r), to_poly(v_th)) != (constants.SQUIRMER_VR, constants.SQUIRMER_VTH) or U != sp.Rational(
+        2, 3
+    ):
         problems.append(f"squirmer field differs: {v_r}, {v_th}, U = {U}")
     if ambient:
         shape, faxen = ambient_deformation()
-        stored = sum(sp.Rational(c.numerator, c.denominator) * L**m for m, c in constants.AMBIENT_SHAPE2.items())
+        stored = sum(
+            sp.Rational(c.numerator, c.denominator) * L**m for m, c in constants.AMBIENT_SHAPE2.items()
+        )
         if sp.expand(shape.get(2, 0) - stored) != 0:
             problems.append(f"B's P2 shape in A's flow {shape.get(2)} differs from {stored}")
         if sp.expand(faxen - (sp.Rational(3, 2) / L - 1 / L**3)) != 0:

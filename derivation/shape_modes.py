@@ -21,8 +21,8 @@ import sympy as sp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from elastoswim import constants  # noqa: E402
-from elastoswim._poly import Poly  # noqa: E402
+from elastoswim import constants
+from elastoswim._poly import Poly
 
 r, C, theta = sp.symbols("r C theta", positive=True)
 
@@ -46,9 +46,13 @@ def solve_flow(data_r, data_th_over_sin, top, unknown_translation):
     A = sp.symbols(f"A2:{top + 1}")
     B = sp.symbols(f"B2:{top + 1}")
     U = sp.Symbol("U")
-    psi = sum((A[i] * r ** (1 - n) + B[i] * r ** (3 - n)) * gegenbauer(n) for i, n in enumerate(range(2, top + 1)))
+    psi = sum(
+        (A[i] * r ** (1 - n) + B[i] * r ** (3 - n)) * gegenbauer(n) for i, n in enumerate(range(2, top + 1))
+    )
     v_r, v_th = _velocity(psi)
-    equations = _coefficients(v_r.subs(r, 1) - data_r(U)) + _coefficients(v_th.subs(r, 1) - data_th_over_sin(U))
+    equations = _coefficients(v_r.subs(r, 1) - data_r(U)) + _coefficients(
+        v_th.subs(r, 1) - data_th_over_sin(U)
+    )
     unknowns = list(A) + list(B)
     if unknown_translation:
         equations.append(B[0])
@@ -62,14 +66,21 @@ def pressure(v_r, v_th_over_sin, top):
     s = sp.sin(theta)
     vr = v_r.subs(C, sp.cos(theta))
     vt = v_th_over_sin.subs(C, sp.cos(theta)) * s
-    lap = lambda g: sp.diff(r**2 * sp.diff(g, r), r) / r**2 + sp.diff(s * sp.diff(g, theta), theta) / (r**2 * s)  # noqa: E731
+
+    def lap(g):
+        return sp.diff(r**2 * sp.diff(g, r), r) / r**2 + sp.diff(s * sp.diff(g, theta), theta) / (r**2 * s)
+
     lap_r = lap(vr) - 2 * vr / r**2 - 2 / (r**2 * s) * sp.diff(vt * s, theta)
     lap_t = lap(vt) + 2 / r**2 * sp.diff(vr, theta) - vt / (r**2 * s**2)
     c = sp.symbols(f"c0:{top + 1}")
     p = sum(c[l] * r ** (-(l + 1)) * sp.legendre(l, sp.cos(theta)) for l in range(top + 1))
     residual_r = sp.simplify(sp.expand_trig(sp.diff(p, r) - lap_r))
     (solution,) = sp.solve(
-        [residual_r.subs({r: rv, theta: tv}) for rv in (1, 2, 3) for tv in (sp.pi / 3, sp.pi / 4, sp.pi / 5, sp.pi / 7)],
+        [
+            residual_r.subs({r: rv, theta: tv})
+            for rv in (1, 2, 3)
+            for tv in (sp.pi / 3, sp.pi / 4, sp.pi / 5, sp.pi / 7)
+        ],
         c,
         dict=True,
     )
@@ -107,7 +118,12 @@ def derive():
             degree + 2,
             unknown_translation=True,
         )
-        fields[degree] = (to_poly(v_r), to_poly(v_th), to_poly(pressure(v_r, v_th, degree + 2)), Fraction(str(U)))
+        fields[degree] = (
+            to_poly(v_r),
+            to_poly(v_th),
+            to_poly(pressure(v_r, v_th, degree + 2)),
+            Fraction(str(U)),
+        )
     return fields
 
 

@@ -53,9 +53,9 @@ from sympy.polys.matrices import DomainMatrix
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import elastic_sphere as es  # noqa: E402
-import interactions  # noqa: E402
-from shape_modes import C, derive_rigid, pressure, r, solve_flow  # noqa: E402
+import elastic_sphere as es
+import interactions
+from shape_modes import C, derive_rigid, pressure, r, solve_flow
 
 x, y, z = es.x, es.y, es.z
 E = sp.Symbol("E")  # the ambient strain rate E_zz (fluid units), kept to first order
@@ -122,10 +122,14 @@ def strained_shape_stresslet(n: int = 2):
     ``r^2 v_r -> (K_0 + K_n a) E (3 C^2 - 1)`` (domain perturbation, as ``interactions.strain_translation``).
     ``K_0 = -5/4`` is the sphere's stresslet (Batchelor 1970); ``K_2`` is how B's P2 shape changes it."""
     strain_r, strain_th = r * P(2, C), -sp.Rational(3, 2) * r * C
-    d_r, d_th, _ = solve_flow(lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False)
+    d_r, d_th, _ = solve_flow(
+        lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False
+    )
     slope_r = sp.diff(strain_r + d_r, r).subs(r, 1)
     slope_th = sp.diff(strain_th + d_th, r).subs(r, 1)
-    v_r, _, _ = solve_flow(lambda U: U * C - P(n, C) * slope_r, lambda U: -U - P(n, C) * slope_th, n + 5, True)
+    v_r, _, _ = solve_flow(
+        lambda U: U * C - P(n, C) * slope_r, lambda U: -U - P(n, C) * slope_th, n + 5, True
+    )
     return interactions.stresslet(d_r), interactions.stresslet(v_r)
 
 
@@ -186,7 +190,9 @@ def _meridian_det_coefficient(Gs, order):
     """``[det(I + sum_k e^k G_k)]^(order)`` in the meridian plane y = 0, where an axisymmetric F is
     block diagonal: ``det F = F_yy (F_xx F_zz - F_xz F_zx)``."""
     e = sp.Symbol("e")
-    F = sp.eye(3) + sum((e**k * G.subs(y, 0) for k, G in enumerate(Gs) if k and G is not None), sp.zeros(3, 3))
+    F = sp.eye(3) + sum(
+        (e**k * G.subs(y, 0) for k, G in enumerate(Gs) if k and G is not None), sp.zeros(3, 3)
+    )
     det = F[1, 1] * (F[0, 0] * F[2, 2] - F[0, 2] * F[2, 0])
     return linear_in_E(sp.expand(det).coeff(e, order))
 
@@ -211,15 +217,15 @@ def solve_solid_strained(us, qs, fluids, order, degree):
     """``elastic_sphere.solve_solid`` (first-Piola balance, Nanson traction at the deformed point,
     centroid gauge), with fields linear in the ambient strain E."""
     u_n, q_n, unknowns = es.axisymmetric_ansatz(degree, f"c{order}")
-    us = us + [u_n]
-    qs = qs + [q_n]
+    us = [*us, u_n]
+    qs = [*qs, q_n]
     G = [None] + [es.grad_vector(u) for u in us[1:]]
     I, zero = sp.eye(3), sp.zeros(3, 3)
     Finv = [I]
     for m in range(1, order + 1):
         Finv.append(_matrix_linear(-sum((G[k] * Finv[m - k] for k in range(1, m + 1)), zero)))
     FinvT = [M.T for M in Finv]
-    qfull = [sp.Integer(1)] + qs[1:]
+    qfull = [sp.Integer(1), *qs[1:]]
     Pn = G[order] - es.series_product(qfull, FinvT, order, zero)
     Pn = _matrix_linear(Pn)
     bulk = es.div_tensor(Pn) + (es.BODY_FORCE * es.E_Z if order == 1 else sp.zeros(3, 1))
@@ -228,7 +234,10 @@ def solve_solid_strained(us, qs, fluids, order, degree):
         equations += es.polynomial_equations(linear_in_E(es.meridian(bulk[component])), (x, z))
     equations += es.polynomial_equations(_meridian_det_coefficient(G, order), (x, z))
     N = sp.Matrix(es.XYZ)
-    S = [_matrix_linear(es.taylor_at_deformed([fl.stress for fl in fluids], us, m, (3, 3))) for m in range(order)]
+    S = [
+        _matrix_linear(es.taylor_at_deformed([fl.stress for fl in fluids], us, m, (3, 3)))
+        for m in range(order)
+    ]
     rhs = sum((S[m] * FinvT[order - 1 - m] * N for m in range(order)), sp.zeros(3, 1))
     a, b = es.vector_on_sphere(_matrix_linear(Pn * N - rhs))
     equations += es.polynomial_equations(linear_in_E(a), (z,)) + es.polynomial_equations(linear_in_E(b), (z,))
@@ -251,7 +260,12 @@ def fast_pressure(v_r, v_th, top):
     lap_r = _scalar_laplacian(v_r) - 2 * v_r / r**2 + 2 * sp.diff((1 - C**2) * v_th, C) / r**2
     # theta component over sin: Lap v_theta - v_theta/(r^2 sin^2) + (2/r^2) d_theta v_r
     # = sin [Lap g - 2 C g_C / r^2 - 2 g / r^2 - 2 (v_r)_C / r^2] for v_theta = sin g, g = v_th.
-    lap_t = _scalar_laplacian(v_th) - 2 * C * sp.diff(v_th, C) / r**2 - 2 * v_th / r**2 - 2 * sp.diff(v_r, C) / r**2
+    lap_t = (
+        _scalar_laplacian(v_th)
+        - 2 * C * sp.diff(v_th, C) / r**2
+        - 2 * v_th / r**2
+        - 2 * sp.diff(v_r, C) / r**2
+    )
     radial = sp.expand((sp.diff(p, r) - lap_r) * r ** (top + 4))
     theta = sp.expand((-sp.diff(p, C) / r - lap_t) * r ** (top + 4))
     equations = sp.Poly(radial, r, C).coeffs()
@@ -272,7 +286,9 @@ def solve_fluid_strained(fluids, us, order):
     a, b = linear_in_E(a), linear_in_E(b)
     top = max(sp.Poly(a, z).degree(), sp.Poly(b, z).degree(), 0) + 3
     a_C, b_C = a.subs(z, C), b.subs(z, C)
-    v_r, v_th, U = solve_flow(lambda U: U * C - (a_C + b_C * C), lambda U: -U + b_C, top, unknown_translation=True)
+    v_r, v_th, U = solve_flow(
+        lambda U: U * C - (a_C + b_C * C), lambda U: -U + b_C, top, unknown_translation=True
+    )
     v_r, v_th, U = linear_in_E(v_r), linear_in_E(v_th), linear_in_E(U)
     return es.Fluid.from_spherical(v_r, v_th, linear_in_E(fast_pressure(v_r, v_th, top)), U)
 
@@ -281,7 +297,9 @@ def strained_base_flow():
     """Order 0: the rigid sphere translating at e_z in fluid at rest at infinity, plus E times the
     pure strain about its centre and the disturbance of the (force-free, not translating) sphere in it."""
     rigid = es.rigid_fluid()
-    d_r, d_th, _ = solve_flow(lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False)
+    d_r, d_th, _ = solve_flow(
+        lambda U: -P(2, C), lambda U: sp.Rational(3, 2) * C, 4, unknown_translation=False
+    )
     disturbance = es.Fluid.from_spherical(d_r, d_th, fast_pressure(d_r, d_th, 4), 0)
     ambient = sp.Matrix([-x / 2, -y / 2, z])
     velocity = rigid.velocity + E * (ambient + disturbance.velocity)
@@ -393,20 +411,34 @@ def a3_terms(strained=None, beta=None, stresslet3=None):
     # U_mid per eps^3 f^4 / L^2: (1/2) x gamma_n part x f_B^3 E = (1/2)(-1)(-3/2) = 3/4 per gamma.
     per_gamma = -STRAIN_AT_B / 2
     parts = {
-        "(ii) P2 shape of B prestressed by its own load, in A's strain: (1/5) a_2^(3)": per_gamma * shape3.get(2, 0) / 5,
+        "(ii) P2 shape of B prestressed by its own load, in A's strain: (1/5) a_2^(3)": per_gamma
+        * shape3.get(2, 0)
+        / 5,
         "     its volume term: -a_0^(3)": -per_gamma * shape3.get(0, 0),
-        "(i) cross term of the O(delta^2) mobility: 2 beta delta_self delta_A": per_gamma * 2 * beta * SELF_SHAPE2 * shape1[2],
-        "(iii) B's frozen P3 shape translating in A's strain: G_3 a_3": per_gamma * interactions.strain_translation(3) * SELF_SHAPE3,
+        "(i) cross term of the O(delta^2) mobility: 2 beta delta_self delta_A": per_gamma
+        * 2
+        * beta
+        * SELF_SHAPE2
+        * shape1[2],
+        "(iii) B's frozen P3 shape translating in A's strain: G_3 a_3": per_gamma
+        * interactions.strain_translation(3)
+        * SELF_SHAPE3,
         "(iii) B's own O(eps^3) stresslet at A": -stresslet3,  # v_z(A) = -2 K / L^2 per f_B^4 = f^4, halved
     }
     a3 = sum(parts.values())
     checks = {
         "U_B's strain response = mobility change + frozen-shape strain translation": sp.expand(
-            per_gamma * gamma3 - sum(v for k, v in parts.items() if "stresslet" not in k)) == 0,
+            per_gamma * gamma3 - sum(v for k, v in parts.items() if "stresslet" not in k)
+        )
+        == 0,
         "stresslet at A cancels the frozen-shape strain translation": sp.expand(
-            sum(v for k, v in parts.items() if k.startswith("(iii)"))) == 0,
+            sum(v for k, v in parts.items() if k.startswith("(iii)"))
+        )
+        == 0,
         "volume conserved: a_0^(3) = -(2/5) delta_self delta_A": sp.expand(
-            shape3.get(0, 0) + sp.Rational(2, 5) * SELF_SHAPE2 * shape1[2]) == 0,
+            shape3.get(0, 0) + sp.Rational(2, 5) * SELF_SHAPE2 * shape1[2]
+        )
+        == 0,
         "O(eps) strain shape (5/2) P2, U^(1) = E/2": shape1.get(2) == STRAIN_SHAPE1
         and sp.expand(strained["fluid"][1].translation - E / 2) == 0,
     }
@@ -428,9 +460,13 @@ def compare(strained: bool = True, computed: dict | None = None) -> list[str]:
         got["reflected"] = reflected_shape()[0]
     U1, beta = got["mobility"]
     problems = []
-    if (fr(U1), fr(beta)) != (Fraction(1, 5), constants.MOBILITY_P2_SQUARED) or fr(spheroid_beta()) != constants.MOBILITY_P2_SQUARED:
+    if (fr(U1), fr(beta)) != (Fraction(1, 5), constants.MOBILITY_P2_SQUARED) or fr(
+        spheroid_beta()
+    ) != constants.MOBILITY_P2_SQUARED:
         problems.append(f"mobility of the P2 shape: {U1}, {beta}, spheroid {spheroid_beta()}")
-    stored = sum(sp.Rational(c.numerator, c.denominator) * L**m for m, c in constants.REFLECTED_SHAPE2.items())
+    stored = sum(
+        sp.Rational(c.numerator, c.denominator) * L**m for m, c in constants.REFLECTED_SHAPE2.items()
+    )
     if sp.expand(got["reflected"].get(2, 0) - stored) != 0:
         problems.append(f"B's reflected P2 shape {got['reflected'].get(2)} differs from {stored}")
     if fr(strained_shape_stresslet(2)[1]) != constants.STRAINED_STRESSLET_P2:
@@ -466,24 +502,30 @@ def reference_comparison(c1, a3):
         for m in sorted(c1, reverse=True):
             total += float(c1[m]) * separation ** (m + 2)
             sums.append(f"{total:.5f}")
-        lines.append(f"  L = {separation}: L^2 c1 through L^-2 .. L^-6: {', '.join(sums)}  (reference {c1_fem:.5f});"
-                     f" L^2 c3: a_3 = {float(a3):.4f}  (reference {c3_fem:.4f})")
+        lines.append(
+            f"  L = {separation}: L^2 c1 through L^-2 .. L^-6: {', '.join(sums)}  (reference {c1_fem:.5f});"
+            f" L^2 c3: a_3 = {float(a3):.4f}  (reference {c3_fem:.4f})"
+        )
     return "\n".join(lines)
 
 
 def main(quick: bool = False, degree5: bool = False):
     U1, U2 = shape_mobility()
     print(f"mobility of r = 1 + delta P2: U = f (1 + ({U1}) delta + ({U2}) delta^2)   (domain perturbation)")
-    print(f"  the same from the spheroid's exact drag: beta = {spheroid_beta()};"
-          f" volume conserved (a_0 = -delta^2/5): beta_V = {U2 + sp.Rational(1, 5)}")
+    print(
+        f"  the same from the spheroid's exact drag: beta = {spheroid_beta()};"
+        f" volume conserved (a_0 = -delta^2/5): beta_V = {U2 + sp.Rational(1, 5)}"
+    )
     K0, K2 = strained_shape_stresslet(2)
-    print(f"stresslet of r = 1 + a P2 held force-free in the strain E: r^2 v_r -> ({K0} + ({K2}) a) E (3 C^2 - 1)")
+    print(
+        f"stresslet of r = 1 + a P2 held force-free in the strain E: r^2 v_r -> ({K0} + ({K2}) a) E (3 C^2 - 1)"
+    )
     first, _ = interactions.ambient_deformation(*((5, 6) if degree5 else ()))
     reflected, faxen_a = reflected_shape()
     print("B's O(eps) shape in A's flow, per eps f_A (first reflection):", first)
     print("B's O(eps) shape from its own flow reflected by A, per eps f_B:", reflected)
     print("  (A's Faxen velocity in B's flow, a check:", faxen_a, ")")
-    c1, d2 = c1_terms(first, reflected, K2)
+    c1, _d2 = c1_terms(first, reflected, K2)
     print("c1(L) = -d_2/10 - (45/8) K_2 / L^6 + O(L^-7):")
     for m, c in sorted(c1.items(), reverse=True):
         print(f"  L^{m}: {c}")

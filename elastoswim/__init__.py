@@ -15,6 +15,7 @@ from ._validate import ModelError as ModelError
 from ._validate import ModelWarning as ModelWarning
 from .choose import MethodChoice as MethodChoice
 from .choose import choose_method as choose_method
+from .couplings import sphere_velocities as sphere_velocities
 from .cycle import METHODS as METHODS
 from .cycle import MeanRates as MeanRates
 from .cycle import mean_rates as mean_rates
@@ -23,6 +24,8 @@ from .cycle import mean_velocity_grad as mean_velocity_grad
 from .design import Constraints as Constraints
 from .design import DesignResult as DesignResult
 from .design import optimise_forcing as optimise_forcing
+from .dynamics import Trajectory as Trajectory
+from .dynamics import simulate as simulate
 from .faxen import faxen as faxen
 from .faxen import faxen_deformed as faxen_deformed
 from .faxen import faxen_paper_elastic as faxen_paper_elastic
@@ -42,56 +45,58 @@ from .forcing import AbstractForcing as AbstractForcing
 from .forcing import Fourier as Fourier
 from .forcing import Periodic as Periodic
 from .forcing import Sinusoid as Sinusoid
+from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
+from .params import SwimmerConfig as SwimmerConfig
+from .params import SwimmerParams as SwimmerParams
 from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
 from .sweep import grid_params as grid_params
 from .sweep import sweep as sweep
-from .couplings import sphere_velocities as sphere_velocities
-from .dynamics import Trajectory as Trajectory
-from .dynamics import simulate as simulate
-from .params import SwimmerConfig as SwimmerConfig
-from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
-from .params import SwimmerParams as SwimmerParams
 
 __version__ = "0.1.0"
 VARIANTS = tuple(constants.VARIANTS)  # of the fields; the swimmer has SWIMMER_VARIANTS
 
 __all__ = [
-    "__version__",
+    "METHODS",
+    "SWIMMER_VARIANTS",
+    "VARIANTS",
     "AbstractForcing",
-    "aspect_ratio",
-    "choose_method",
-    "constants",
     "Constraints",
     "DesignResult",
     "DriftWarning",
     "ExpansionWarning",
+    "FirstReflectionWarning",
+    "Float64Required",
+    "Fourier",
+    "MeanRates",
+    "MethodChoice",
+    "ModelError",
+    "ModelWarning",
+    "Periodic",
+    "Sinusoid",
+    "SwimmerConfig",
+    "SwimmerParams",
+    "Trajectory",
+    "__version__",
+    "aspect_ratio",
+    "choose_method",
+    "constants",
     "faxen",
     "faxen_deformed",
     "faxen_paper_elastic",
     "faxen_rigid",
-    "FirstReflectionWarning",
-    "Float64Required",
     "fluid_pressure",
     "fluid_pressure_term",
     "fluid_velocity",
     "fluid_velocity_term",
-    "Fourier",
     "grid_params",
     "laplacian",
     "mean_rates",
     "mean_velocity",
     "mean_velocity_grad",
-    "MeanRates",
-    "MethodChoice",
-    "METHODS",
-    "ModelError",
-    "ModelWarning",
     "optimise_forcing",
-    "Periodic",
     "rigid_pair",
     "simulate",
-    "Sinusoid",
     "solid_displacement",
     "solid_displacement_term",
     "solid_pressure",
@@ -101,9 +106,4 @@ __all__ = [
     "surface_radius",
     "surface_shape_term",
     "sweep",
-    "SWIMMER_VARIANTS",
-    "SwimmerConfig",
-    "SwimmerParams",
-    "Trajectory",
-    "VARIANTS",
 ]

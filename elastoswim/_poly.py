@@ -10,8 +10,8 @@ on the symmetry axis; no ``sqrt(1 - C^2)`` ever appears.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from fractions import Fraction
-from typing import Mapping
 
 import jax
 import jax.numpy as jnp
@@ -26,11 +26,11 @@ class Poly:
         self.terms = {k: Fraction(v) for k, v in (terms or {}).items() if v != 0}
 
     @staticmethod
-    def const(value) -> "Poly":
+    def const(value) -> Poly:
         return Poly({(0, 0): Fraction(value)})
 
     @staticmethod
-    def _lift(other) -> "Poly":
+    def _lift(other) -> Poly:
         return other if isinstance(other, Poly) else Poly.const(other)
 
     def __add__(self, other):
@@ -65,7 +65,7 @@ class Poly:
     def __truediv__(self, other):
         if isinstance(other, Poly):
             # Only division by a monomial in r is needed (e.g. "/ r**3").
-            ((m, n), v), = other.terms.items()
+            (((m, n), v),) = other.terms.items()
             if n:
                 raise ValueError("can only divide by a power of r")
             return Poly({(k[0] - m, k[1]): c / v for k, c in self.terms.items()})
@@ -91,7 +91,7 @@ class Poly:
         body = " + ".join(f"({v})*r^{m}*C^{n}" for (m, n), v in sorted(self.terms.items()))
         return f"Poly({body or 0})"
 
-    def at_r(self, radius) -> "Poly":
+    def at_r(self, radius) -> Poly:
         """Restrict to a sphere ``r = radius`` (an exact rational): a polynomial in C only."""
         radius = Fraction(radius)
         out: dict[tuple[int, int], Fraction] = {}
@@ -99,7 +99,7 @@ class Poly:
             out[(0, n)] = out.get((0, n), 0) + v * radius**m
         return Poly(out)
 
-    def laplacian(self) -> "Poly":
+    def laplacian(self) -> Poly:
         """Scalar Laplacian of an axisymmetric field, exactly.
 
         ``Lap(r^m C^n) = r^(m-2) [(m(m+1) - n(n+1)) C^n + n(n-1) C^(n-2)]`` (spherical coordinates).
@@ -111,7 +111,7 @@ class Poly:
                     out[key] = out.get(key, 0) + v * factor
         return Poly(out)
 
-    def on_axis(self, side: int) -> "Poly":
+    def on_axis(self, side: int) -> Poly:
         """Restrict to the symmetry axis ``C = side`` (+1 or -1): a Laurent polynomial in r alone."""
         if side not in (1, -1):
             raise ValueError("side must be +1 or -1")
@@ -120,7 +120,7 @@ class Poly:
             out[(m, 0)] = out.get((m, 0), 0) + v * side**n
         return Poly(out)
 
-    def derivative(self) -> "Poly":
+    def derivative(self) -> Poly:
         """``d/dr`` (at fixed C)."""
         return Poly({(m - 1, n): m * v for (m, n), v in self.terms.items() if m})
 
@@ -131,7 +131,7 @@ class Poly:
         return {m: v for (m, _), v in sorted(self.terms.items())}
 
     @staticmethod
-    def in_r(powers) -> "Poly":
+    def in_r(powers) -> Poly:
         """The Laurent polynomial ``sum c r^m`` of ``{m: c}``."""
         return Poly({(m, 0): Fraction(c) for m, c in dict(powers).items()})
 

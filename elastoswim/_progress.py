@@ -15,7 +15,7 @@ class Progress:
         self.first = None  # (time, done) at the first update: the rate excludes compilation
         self.open = False  # a line is drawn and not yet ended
 
-    def __enter__(self) -> "Progress":
+    def __enter__(self) -> Progress:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -41,6 +41,8 @@ class Progress:
         rate = (now - since) / (done - base) if done > base else None
         left = f", ~{rate * (self.total - done):.1f} s left" if rate is not None and done < self.total else ""
         end = "\n" if done >= self.total else ""
-        sys.stderr.write(f"\r{self.label} [{bar:<{width}}] {done}/{self.total} {self.unit}, {now - self.start:.1f} s{left}{end}")
+        sys.stderr.write(
+            f"\r{self.label} [{bar:<{width}}] {done}/{self.total} {self.unit}, {now - self.start:.1f} s{left}{end}"
+        )
         sys.stderr.flush()
         self.open = not end

@@ -104,7 +104,6 @@ def as_real(value, where: str):
     return jnp.asarray(value, dtype=jnp.float64)
 
 
-
 def variant_coefficients(variant: str) -> Coefficients:
     try:
         return VARIANTS[variant]
@@ -144,7 +143,9 @@ def point_failures(x, *, inside: bool, what: str):
 
 
 def overflow_failure(value, where: str):
-    return ~jnp.all(jnp.isfinite(value)), f"{where}: the result overflows float64 (inputs too large for the model)"
+    return ~jnp.all(
+        jnp.isfinite(value)
+    ), f"{where}: the result overflows float64 (inputs too large for the model)"
 
 
 def guard(value, *failures):
@@ -215,7 +216,7 @@ def _expansion_message(size: float, order: int, where: str) -> str | None:
     log_estimate = (order + 1) * math.log10(size) if size > 0 else -math.inf
     if not log_estimate > math.log10(EXPANSION_WARN):
         return None
-    estimate = f"{10 ** log_estimate:.1e}" if log_estimate < 300 else f"1e{log_estimate:.0f}"
+    estimate = f"{10**log_estimate:.1e}" if log_estimate < 300 else f"1e{log_estimate:.0f}"
     return (
         f"{where}: eps*|f| = {size:.3g} is large for an expansion truncated at O(eps^{order}); "
         f"the first neglected term is estimated at ~{estimate} relative to the leading one."
@@ -227,7 +228,9 @@ def warn_expansion(f, eps, order: int, where: str) -> None:
     if not is_concrete(f, eps):
         return  # traced values cannot be inspected; only eager calls warn
     with np.errstate(over="ignore", invalid="ignore"):
-        size = float(np.max(np.abs(np.asarray(f, dtype=np.float64)))) * float(np.max(np.asarray(eps, dtype=np.float64)))
+        size = float(np.max(np.abs(np.asarray(f, dtype=np.float64)))) * float(
+            np.max(np.asarray(eps, dtype=np.float64))
+        )
     message = _expansion_message(size, order, where)
     if message:
         warnings.warn(message, ExpansionWarning, stacklevel=3)

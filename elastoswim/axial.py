@@ -10,7 +10,7 @@ of L instead of nested autodiff of a 3-D field (~25x faster: docs/numerics.md). 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 from . import _poly
 from .fields.fluid import order_polys
@@ -31,7 +31,7 @@ def axial_of(vr: _poly.Poly, vth: _poly.Poly, side: int) -> AxialField:
     return AxialField(uz.on_axis(side), uz.laplacian().on_axis(side))
 
 
-@lru_cache(maxsize=None)
+@cache
 def axial_field(variant: str, n: int, side: int) -> AxialField:
     """Order-n fluid field of a sphere at the origin, on the axis at ``C = side`` (+1 ahead, -1 behind)."""
     vr, vth, _ = order_polys(variant, n)

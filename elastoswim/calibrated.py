@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import warnings
 from concurrent.futures import ThreadPoolExecutor
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 
@@ -100,6 +100,7 @@ def _outside_any_trace(fn, *args) -> np.ndarray:
     """``fn(*args)`` as float64 NumPy, evaluated on a worker thread: the fit is a constant of the caller's
     program, and JAX's trace state is per thread, so a caller being traced (jit) does not stage it. The
     worker sees the process's x64 setting (``Float64Required`` if it is off there)."""
+
     def run():
         require_float64(where="variant 'calibrated' (its rigid-pair fit)")
         return np.asarray(fn(*args), dtype=np.float64)
@@ -124,8 +125,10 @@ def corrections(table: FullOrderTable | None = None, exclude=()) -> tuple[Monomi
     L = table.L[keep]
     full_a, full_b = (c[keep] for c in taylor_coefficients(table))
     model_a, model_b = _model_coefficients(L)
-    residual = {"midpoint": ((full_a + full_b) - (model_a + model_b)) / 2,
-                "difference": ((full_b - full_a) - (model_b - model_a)) / 2}
+    residual = {
+        "midpoint": ((full_a + full_b) - (model_a + model_b)) / 2,
+        "difference": ((full_b - full_a) - (model_b - model_a)) / 2,
+    }
     # The rigid pair: Ahat_0 = -Bhat_0 = the exact approach mobility (no midpoint part, by symmetry).
     rigid_L = np.geomspace(L.min(), RIGID_FIT_L, 200)
     exact = _outside_any_trace(rigid_pair.approach_mobility, rigid_L)
@@ -145,7 +148,7 @@ def corrections(table: FullOrderTable | None = None, exclude=()) -> tuple[Monomi
     return table_a, table_b
 
 
-@lru_cache(maxsize=None)
+@cache
 def calibrated_corrections(orientation: int) -> tuple[Monomials, Monomials]:
     """``corrections()`` of the stored table, for either orientation (the mirror image: ``(-1)^j``)."""
     table_a, table_b = corrections()
@@ -177,7 +180,9 @@ def warn_outside(L: float, load: float, where: str) -> None:
         warnings.warn(
             f"{where}: variant 'calibrated' is fitted to the full solution for L >= {L_min:g} and eps |f| up to "
             f"{reach_at(max(L, L_min)):g} there; at L = {L:g}, eps |f| = {load:.3g} its fitted powers extrapolate",
-            ModelWarning, stacklevel=3)
+            ModelWarning,
+            stacklevel=3,
+        )
 
 
 def fixed_L_mean_velocity(tables: tuple[Monomials, Monomials], eps, L) -> np.ndarray:

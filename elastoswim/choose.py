@@ -45,6 +45,7 @@ What the estimate does not cover, because the reference is the model itself: its
 
 from __future__ import annotations
 
+import itertools
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -94,8 +95,9 @@ def reference_velocity(params: SwimmerParams, config: SwimmerConfig = SwimmerCon
     return float(mean_velocity(params, "ode", config.replace(**REFERENCE)))
 
 
-def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = SwimmerConfig(), *,
-                  relative: bool = True) -> MethodChoice:
+def choose_method(
+    params: SwimmerParams, tol: float, config: SwimmerConfig = SwimmerConfig(), *, relative: bool = True
+) -> MethodChoice:
     """The cheapest ``(method, order)`` whose *estimated* error against the reference is <= ``tol``
     (relative to |Ubar| by default). The estimates bound the actual errors (tested over a grid); with
     force actuation the bound on what method "stroke" leaves overstates by up to ~50x (module
@@ -114,7 +116,9 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
         config = config.replace(step="adaptive")
 
     def ubar(method, **changes):
-        with warnings.catch_warnings():  # candidates are tried on purpose; the choice reports the model's errors
+        with (
+            warnings.catch_warnings()
+        ):  # candidates are tried on purpose; the choice reports the model's errors
             warnings.simplefilter("ignore", ModelWarning)
             return float(mean_velocity(params, method, config.replace(**changes)))
 
@@ -124,16 +128,23 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
         large = {name: error for name, error in model_errors.items() if error > tol}
         if large:
             calibrated = _calibrated_error(params, config)
-            advice = (f"; variant 'calibrated' is within ~{calibrated:.1e} of the full solution here"
-                      if config.variant != "calibrated" and calibrated <= tol else "")
-            warnings.warn(f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
-                          + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
-                          + f" exceeds tol = {tol:.1e}: no method of this model can promise it" + advice,
-                          ModelWarning, stacklevel=3)
+            advice = (
+                f"; variant 'calibrated' is within ~{calibrated:.1e} of the full solution here"
+                if config.variant != "calibrated" and calibrated <= tol
+                else ""
+            )
+            warnings.warn(
+                f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
+                + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
+                + f" exceeds tol = {tol:.1e}: no method of this model can promise it"
+                + advice,
+                ModelWarning,
+                stacklevel=3,
+            )
         return MethodChoice(method, config.replace(**changes), estimate, value, estimates, model_errors)
 
     values = {method: {top: ubar(method)} for method in METHODS[:-1]}
-    closed, quadrature, stroke = (values[m][top] for m in METHODS[:-1])
+    _closed, quadrature, stroke = (values[m][top] for m in METHODS[:-1])
     scale = abs(stroke) if relative else 1.0
     if scale == 0.0:  # Ubar = 0 (e.g. a rigid or symmetric swimmer): only an absolute tolerance is meaningful
         scale = 1.0
@@ -170,14 +181,17 @@ def choose_method(params: SwimmerParams, tol: float, config: SwimmerConfig = Swi
     ode = {r: ubar("ode", rtol=r, atol=r * ODE_ATOL_RATIO) for r in ODE_RTOLS}
     ode[REFERENCE["rtol"]] = reference_velocity(params, config)
     rtols = [*ODE_RTOLS, REFERENCE["rtol"]]
-    for r, tighter in zip(rtols, rtols[1:]):
+    for r, tighter in itertools.pairwise(rtols):
         estimate = ODE_SAFETY * abs(ode[r] - ode[tighter]) / scale
         estimates[("ode", top, r)] = estimate
         if estimate <= tol:
             return chosen("ode", dict(rtol=r, atol=r * ODE_ATOL_RATIO), estimate, ode[r])
     best = min(estimates, key=estimates.get)
-    warnings.warn(f"choose_method: no candidate meets tol = {tol:.1e}; the most accurate, {best}, has an "
-                  f"estimated error of {estimates[best]:.1e}", stacklevel=2)
+    warnings.warn(
+        f"choose_method: no candidate meets tol = {tol:.1e}; the most accurate, {best}, has an "
+        f"estimated error of {estimates[best]:.1e}",
+        stacklevel=2,
+    )
     changes = candidate_changes(best)
     return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
 
@@ -207,8 +221,10 @@ def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
     if config.variant == "calibrated":
         return {"calibration": _calibrated_error(params, config)}
     closest = _closest_approach(params, config)
-    errors = {"first reflection": first_reflection_error_near(closest),
-              "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1)}
+    errors = {
+        "first reflection": first_reflection_error_near(closest),
+        "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1),
+    }
     measured = full_order.model_error(config.variant, float(params.eps) * forcing.peak(), float(params.L))
     if measured is not None:  # the full solution's verdict, where its table reaches
         errors["full order"] = measured
@@ -221,7 +237,7 @@ def _constant(steps: int) -> dict:
 
 def candidate_changes(key: tuple) -> dict:
     """The ``SwimmerConfig`` changes of a candidate key of ``MethodChoice.estimates``."""
-    method, order, *rest = key
+    _method, order, *rest = key
     if not rest:
         return dict(order=order)
     if rest[0] == "constant":

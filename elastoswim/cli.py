@@ -22,39 +22,65 @@ VARIANT_CHOICES = ("paper", "consistent", "calibrated")
 
 
 def _model_arguments(parser, *, method=True) -> None:
-    parser.add_argument("--variant", choices=VARIANT_CHOICES, default="paper",
-                        help="paper: as published; consistent: corrected; calibrated: consistent with the powers "
-                             "of 1/L it does not derive fitted to the full solution (default paper)")
+    parser.add_argument(
+        "--variant",
+        choices=VARIANT_CHOICES,
+        default="paper",
+        help="paper: as published; consistent: corrected; calibrated: consistent with the powers "
+        "of 1/L it does not derive fitted to the full solution (default paper)",
+    )
     parser.add_argument("--actuation", choices=("force", "length"), default="force")
     if method:
-        parser.add_argument("--method", choices=(*METHOD_CHOICES, "auto"), default="ode",
-                            help="how Ubar is computed; auto: the cheapest meeting --tol (default ode)")
-        parser.add_argument("--tol", type=float, default=1e-3, help="relative tolerance of --method auto (default 1e-3)")
+        parser.add_argument(
+            "--method",
+            choices=(*METHOD_CHOICES, "auto"),
+            default="ode",
+            help="how Ubar is computed; auto: the cheapest meeting --tol (default ode)",
+        )
+        parser.add_argument(
+            "--tol", type=float, default=1e-3, help="relative tolerance of --method auto (default 1e-3)"
+        )
     parser.add_argument("--json", action="store_true", help="machine-readable output")
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="elastoswim", description="Elastic two-sphere swimmer in Stokes flow.")
+    parser = argparse.ArgumentParser(
+        prog="elastoswim", description="Elastic two-sphere swimmer in Stokes flow."
+    )
     commands = parser.add_subparsers(dest="command", required=True)
-    ubar = commands.add_parser("ubar", help="mean swimming velocity (and gradients)", description="Print Ubar.")
+    ubar = commands.add_parser(
+        "ubar", help="mean swimming velocity (and gradients)", description="Print Ubar."
+    )
     ubar.add_argument("--eps", type=float, default=0.1, help="viscous/elastic stress ratio (default 0.1)")
-    ubar.add_argument("--L", type=float, default=10.0, help="rest separation of the centres, in radii (default 10)")
+    ubar.add_argument(
+        "--L", type=float, default=10.0, help="rest separation of the centres, in radii (default 10)"
+    )
     ubar.add_argument("--nu", type=float, default=10.0, help="forcing frequency (default 10)")
     ubar.add_argument("--grad", action="store_true", help="also print dUbar/deps and dUbar/dL")
     _model_arguments(ubar)
-    sweep = commands.add_parser("sweep", help="Ubar over a grid of eps, L, nu",
-                                description="Ubar of the sinusoid over the outer product of --eps, --L and --nu "
-                                            "(jit + vmap, sharded over the local devices, with a progress bar).")
+    sweep = commands.add_parser(
+        "sweep",
+        help="Ubar over a grid of eps, L, nu",
+        description="Ubar of the sinusoid over the outer product of --eps, --L and --nu "
+        "(jit + vmap, sharded over the local devices, with a progress bar).",
+    )
     sweep.add_argument("--eps", type=float, nargs="+", default=[0.05, 0.1, 0.2], help="values of eps")
     sweep.add_argument("--L", type=float, nargs="+", default=[5.0, 10.0, 20.0, 40.0], help="values of L")
     sweep.add_argument("--nu", type=float, nargs="+", default=[10.0], help="values of nu")
-    sweep.add_argument("--chunk-size", type=int, default=None,
-                       help="points per compiled call (default: a tenth of the grid, so the bar moves)")
+    sweep.add_argument(
+        "--chunk-size",
+        type=int,
+        default=None,
+        help="points per compiled call (default: a tenth of the grid, so the bar moves)",
+    )
     sweep.add_argument("--quick", action="store_true", help="a 2 x 2 grid (for a smoke test)")
     _model_arguments(sweep)
-    optimise = commands.add_parser("optimise", help="design the forcing profile",
-                                   description="Maximise Ubar (or the efficiency) over the Fourier coefficients of f(t) "
-                                               "with |f| <= --f-max, starting from the sinusoid.")
+    optimise = commands.add_parser(
+        "optimise",
+        help="design the forcing profile",
+        description="Maximise Ubar (or the efficiency) over the Fourier coefficients of f(t) "
+        "with |f| <= --f-max, starting from the sinusoid.",
+    )
     optimise.add_argument("--eps", type=float, default=0.1)
     optimise.add_argument("--L", type=float, default=10.0)
     optimise.add_argument("--nu", type=float, default=10.0)
@@ -65,8 +91,11 @@ def _parser() -> argparse.ArgumentParser:
     optimise.add_argument("--steps", type=int, default=1000, help="optimiser steps (default 1000)")
     optimise.add_argument("--quick", action="store_true", help="100 steps")
     _model_arguments(optimise, method=False)
-    reproduce = commands.add_parser("reproduce", help="run every experiment and write the report",
-                                    description="Run every experiment and write OUT/report.md.")
+    reproduce = commands.add_parser(
+        "reproduce",
+        help="run every experiment and write the report",
+        description="Run every experiment and write OUT/report.md.",
+    )
     reproduce.add_argument("--quick", action="store_true", help="coarse experiments (well under a minute)")
     reproduce.add_argument("--out", type=Path, default=Path("out"), help="output folder (default out)")
     return parser
@@ -82,7 +111,9 @@ def _print(result: dict, as_json: bool) -> None:
     if as_json:
         print(json.dumps(result))
     else:
-        print(" ".join(f"{k} = {v:.10g}" if isinstance(v, float) else f"{k} = {v}" for k, v in result.items()))
+        print(
+            " ".join(f"{k} = {v:.10g}" if isinstance(v, float) else f"{k} = {v}" for k, v in result.items())
+        )
 
 
 def _method(args, params, config):
@@ -131,19 +162,32 @@ def _sweep(args) -> int:
         method, config, estimate = _method(args, params, config)
         size = len(axes["eps"]) * len(axes["L"]) * len(axes["forcing.nu"])
         chunk = args.chunk_size if args.chunk_size is not None else max(-(-size // 10), 1)
-        ubar = es.sweep(lambda p: es.mean_velocity(p, method, config), params, axes,
-                        chunk_size=chunk, progress=not args.json)
+        ubar = es.sweep(
+            lambda p: es.mean_velocity(p, method, config),
+            params,
+            axes,
+            chunk_size=chunk,
+            progress=not args.json,
+        )
     except (ValueError, TypeError) as error:
         return _fail("sweep", error)
-    result = {"method": method, "variant": args.variant, "eps": axes["eps"], "L": axes["L"], "nu": axes["forcing.nu"],
-              "ubar": np.asarray(ubar).tolist()}
+    result = {
+        "method": method,
+        "variant": args.variant,
+        "eps": axes["eps"],
+        "L": axes["L"],
+        "nu": axes["forcing.nu"],
+        "ubar": np.asarray(ubar).tolist(),
+    }
     if estimate is not None:
         result.update(order=config.order, estimated_error=estimate)
     if args.json:
         print(json.dumps(result))
         return 0
-    print(f"Ubar ({method}, variant {args.variant}); rows: (eps, nu), columns: L = "
-          + " ".join(f"{L:g}" for L in axes["L"]))
+    print(
+        f"Ubar ({method}, variant {args.variant}); rows: (eps, nu), columns: L = "
+        + " ".join(f"{L:g}" for L in axes["L"])
+    )
     for i, eps in enumerate(axes["eps"]):
         for k, nu in enumerate(axes["forcing.nu"]):
             values = " ".join(f"{float(ubar[i, j, k]):.6e}" for j in range(len(axes["L"])))
@@ -162,28 +206,50 @@ def _optimise(args) -> int:
             raise ValueError("--harmonics must be >= 1")
         params = es.SwimmerParams(args.eps, args.L, es.Fourier.from_sinusoid(args.nu, args.harmonics))
         config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
-        result = es.optimise_forcing(params, args.objective, config=config, constraints=es.Constraints(f_max=args.f_max),
-                                     steps=steps, odd_harmonics_only=args.odd_only, progress=not args.json)
+        result = es.optimise_forcing(
+            params,
+            args.objective,
+            config=config,
+            constraints=es.Constraints(f_max=args.f_max),
+            steps=steps,
+            odd_harmonics_only=args.odd_only,
+            progress=not args.json,
+        )
         with warnings.catch_warnings():  # the comparison with the sinusoid is ours, not the user's call
             warnings.simplefilter("ignore", es.DriftWarning)
             best = float(es.mean_velocity(result.params, "closed", result.config))
-            sinusoid = float(es.mean_velocity(es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu, args.f_max)),
-                                              "closed", result.config))
+            sinusoid = float(
+                es.mean_velocity(
+                    es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu, args.f_max)),
+                    "closed",
+                    result.config,
+                )
+            )
     except (ValueError, TypeError) as error:
         return _fail("optimise", error)
     output = {
-        "objective": args.objective, "variant": args.variant, "actuation": result.config.actuation, "steps": steps,
+        "objective": args.objective,
+        "variant": args.variant,
+        "actuation": result.config.actuation,
+        "steps": steps,
         "converged": bool(result.converged),
-        "ubar": best, "ubar_sinusoid": sinusoid, "ratio_to_sinusoid": best / sinusoid if sinusoid else None,
+        "ubar": best,
+        "ubar_sinusoid": sinusoid,
+        "ratio_to_sinusoid": best / sinusoid if sinusoid else None,
         "final_objective": float(result.history["objective"][-1]),
-        "cos": np.asarray(result.params.forcing.cos).tolist(), "sin": np.asarray(result.params.forcing.sin).tolist(),
+        "cos": np.asarray(result.params.forcing.cos).tolist(),
+        "sin": np.asarray(result.params.forcing.sin).tolist(),
     }
     if args.json:
         print(json.dumps(output))
     else:
         ratio = output["ratio_to_sinusoid"]
-        versus = f" ({ratio:.4g} x the sinusoid)" if ratio is not None else " (the sinusoid does not swim here)"
-        print(f"Ubar = {best:.6e}{versus} under {output['actuation']} actuation, converged: {output['converged']}")
+        versus = (
+            f" ({ratio:.4g} x the sinusoid)" if ratio is not None else " (the sinusoid does not swim here)"
+        )
+        print(
+            f"Ubar = {best:.6e}{versus} under {output['actuation']} actuation, converged: {output['converged']}"
+        )
         print("cos:", " ".join(f"{c:+.4f}" for c in output["cos"]))
         print("sin:", " ".join(f"{c:+.4f}" for c in output["sin"]))
     return 0
@@ -197,8 +263,10 @@ def _reproduce(args) -> int:
     from .report import write_report
 
     if importlib.util.find_spec("matplotlib") is None:
-        print("elastoswim reproduce: error: the figures need matplotlib: pip install 'elastoswim[plot]'",
-              file=sys.stderr)
+        print(
+            "elastoswim reproduce: error: the figures need matplotlib: pip install 'elastoswim[plot]'",
+            file=sys.stderr,
+        )
         return 2
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -208,11 +276,15 @@ def _reproduce(args) -> int:
             print(f"[{i}/{len(FIGURES)}] {name} ...", flush=True)
             command = [sys.executable, "-m", f"elastoswim.figures.{name}", "--out", str(out)]
             begin = time.perf_counter()
-            result = subprocess.run(command + (["--quick"] if args.quick else []), capture_output=True, text=True)
+            result = subprocess.run(
+                command + (["--quick"] if args.quick else []), capture_output=True, text=True
+            )
             timings[name] = time.perf_counter() - begin
             if result.returncode or not (out / f"{name}.png").exists():
                 bar.close()
-                print(f"elastoswim reproduce: figure {name!r} failed:\n{result.stderr[-2000:]}", file=sys.stderr)
+                print(
+                    f"elastoswim reproduce: figure {name!r} failed:\n{result.stderr[-2000:]}", file=sys.stderr
+                )
                 return 1
             bar.update(i)
     sources = {name: Path(importlib.util.find_spec(f"elastoswim.figures.{name}").origin) for name in FIGURES}
@@ -228,7 +300,9 @@ def main(argv=None) -> int:
     from ._validate import restart_in_float64
 
     restart_in_float64([sys.executable, "-m", "elastoswim", *argv])
-    return {"ubar": _ubar, "sweep": _sweep, "optimise": _optimise, "reproduce": _reproduce}[args.command](args)
+    return {"ubar": _ubar, "sweep": _sweep, "optimise": _optimise, "reproduce": _reproduce}[args.command](
+        args
+    )
 
 
 if __name__ == "__main__":

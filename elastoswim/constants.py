@@ -133,7 +133,9 @@ PAPER = Coefficients(
     },
     velocity2=-Fr(31, 380),  # paper: U_2 = -31/380 (multiplies f^3; docs/physics.md section 1.1)
     aspect2=Fr(93, 152),  # paper: aspect ratio 1 - (93/152) f^2 eps^2
-    faxen_b2=Fr(31, 228),  # paper: F_B = 1 + (1/6 + 31/228 eps^2) Lap (f_B^2 added: docs/physics.md section 1.4)
+    faxen_b2=Fr(
+        31, 228
+    ),  # paper: F_B = 1 + (1/6 + 31/228 eps^2) Lap (f_B^2 added: docs/physics.md section 1.4)
     mean_velocity=Fr(24993, 136192),  # paper: Ubar = 24993/136192 eps^3/L^2
     solid=SOLID_PAPER,
 )
@@ -162,8 +164,16 @@ CONSISTENT = Coefficients(
             Fr(1, 2) + Fr(1, 19) * R**2 - Fr(3, 19) * R**2 * C**2,  # p_s
         ),
         3: (
-            Fr(21, 380) * C + Fr(20315, 46816) * R**2 * C - Fr(3431, 6688) * R**2 * C**3 - Fr(2683, 11704) * R**4 * C + Fr(287, 1254) * R**4 * C**3,  # u_r
-            -Fr(21, 380) + Fr(3715, 46816) * R**2 + Fr(3431, 6688) * R**2 * C**2 - Fr(31, 616) * R**4 + Fr(131, 836) * R**4 * C**2,  # u_theta/sin
+            Fr(21, 380) * C
+            + Fr(20315, 46816) * R**2 * C
+            - Fr(3431, 6688) * R**2 * C**3
+            - Fr(2683, 11704) * R**4 * C
+            + Fr(287, 1254) * R**4 * C**3,  # u_r
+            -Fr(21, 380)
+            + Fr(3715, 46816) * R**2
+            + Fr(3431, 6688) * R**2 * C**2
+            - Fr(31, 616) * R**4
+            + Fr(131, 836) * R**4 * C**2,  # u_theta/sin
             -Fr(99, 532) * R * C - Fr(65, 418) * R**3 * C - Fr(515, 5016) * R**3 * C**3,  # p_s
         ),
     },

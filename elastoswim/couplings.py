@@ -29,7 +29,7 @@ orientation ``s`` (a mirror image swims the other way: ``tests/test_mirror.py``)
 from __future__ import annotations
 
 from fractions import Fraction
-from functools import lru_cache
+from functools import cache
 
 import jax.numpy as jnp
 
@@ -123,7 +123,9 @@ def _consistent_couplings(config: SwimmerConfig, faxen):
     strain = s * rigid.value.derivative()
     curvature = rigid.value.derivative().derivative()
     # Faxen law of B's P2 shape delta, per delta: (-1/6) Lap v + (1/2) d_zz v (faxen.faxen_deformed).
-    shape_faxen = FAXEN_P2_LAPLACIAN * rigid.laplacian + FAXEN_P2_AXIAL * curvature if config.faxen else Poly()
+    shape_faxen = (
+        FAXEN_P2_LAPLACIAN * rigid.laplacian + FAXEN_P2_AXIAL * curvature if config.faxen else Poly()
+    )
     if config.order >= 2:
         delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2
         add_terms(on_b, 2, 3, shape_faxen, delta_self)  # f_A f_B^2 = f^3
@@ -153,7 +155,7 @@ def _consistent_couplings(config: SwimmerConfig, faxen):
     return on_a, on_b
 
 
-@lru_cache(maxsize=None)
+@cache
 def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L.
 
@@ -199,7 +201,7 @@ def laurent_sum(coefficients, L):
     return sum(float(c) * L**m for m, c in coefficients.items())
 
 
-@lru_cache(maxsize=None)
+@cache
 def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.
 

@@ -33,15 +33,22 @@ from __future__ import annotations
 
 import warnings
 from fractions import Fraction
-from functools import lru_cache, partial
+from functools import cache, partial
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import DriftWarning, guard, is_concrete, overflow_failure, readable, require_float64, warn_expansion
-from .forcing import cycle_mean
+from ._validate import (
+    DriftWarning,
+    guard,
+    is_concrete,
+    overflow_failure,
+    readable,
+    require_float64,
+    warn_expansion,
+)
 from .couplings import (
     Monomials,
     evaluate_monomials,
@@ -53,6 +60,7 @@ from .couplings import (
     velocity_monomials,
 )
 from .dynamics import driving_force, mean_velocity_sensitivities, prescribed_separation, solve_cycles
+from .forcing import cycle_mean
 from .params import CONTACT, SwimmerConfig, SwimmerParams, leaf_at, params_leaf
 from .rigid_pair import warn_first_reflection
 
@@ -82,7 +90,8 @@ def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
     t = jnp.arange(points) * (params.forcing.period / points)
     stroke = jax.vmap(lambda t: prescribed_separation(t, params.L, params.forcing, config))(t)
     return eqx.error_if(
-        params.L, jnp.min(stroke) <= CONTACT,
+        params.L,
+        jnp.min(stroke) <= CONTACT,
         "the stroke brings the spheres into contact (min L(t) <= 2 at leading order): increase L or nu, "
         "or lower the amplitude",
     )
@@ -92,7 +101,7 @@ def _stroke_rate(table_a: Monomials, table_b: Monomials, orientation: int) -> Mo
     return merge(table_b, {key: -c for key, c in table_a.items()}, orientation)
 
 
-@lru_cache(maxsize=None)
+@cache
 def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """Exact far-field cycle means ``sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``): of the
     midpoint velocity and of the stroke rate ``s (U_B - U_A)`` (force actuation: with the drift of the
@@ -101,7 +110,11 @@ def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     fixed-L cycle mean of its whole tables."""
     calibrated = config.variant == "calibrated"
     table_a, table_b = velocity_monomials(config if calibrated else config.replace(far_field=True))
-    rigid = {key: c for key, c in _stroke_rate(*velocity_monomials(config), config.orientation).items() if key[0] == 0}
+    rigid = {
+        key: c
+        for key, c in _stroke_rate(*velocity_monomials(config), config.orientation).items()
+        if key[0] == 0
+    }
     drift = dict(_stroke_rate(table_a, table_b, config.orientation))
     for (_, _, m1), c1 in rigid.items():  # (0, 1, m1) d/dL times the shift (1, 1, m2): <f (f - f(0))> = <f^2>
         for (_, _, m2), c2 in sliding_shift_monomials(config).items():
@@ -155,16 +168,27 @@ def _closed(params, config):
     midpoint, stroke_rate = closed_form_monomials(config)
     if config.actuation == "force":
         moments = forcing_moments(params, config)
-        means = [sum((float(c) * params.eps**n * moments[k] * params.L**m for (n, k, m), c in sorted(table.items())),
-                     jnp.zeros_like(params.L)) for table in (midpoint, stroke_rate)]
+        means = [
+            sum(
+                (
+                    float(c) * params.eps**n * moments[k] * params.L**m
+                    for (n, k, m), c in sorted(table.items())
+                ),
+                jnp.zeros_like(params.L),
+            )
+            for table in (midpoint, stroke_rate)
+        ]
         return means[0], means[1]
     # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j.
     degree = velocity_degree(config)
     force = _internal_force_series(params, config)
-    power, velocity = [jnp.ones_like(params.L)] + [jnp.zeros_like(params.L)] * degree, [jnp.zeros_like(params.L)] * (degree + 1)
+    power, velocity = (
+        [jnp.ones_like(params.L)] + [jnp.zeros_like(params.L)] * degree,
+        [jnp.zeros_like(params.L)] * (degree + 1),
+    )
     for w in _in_powers_of_f(midpoint, params.eps, params.L, degree)[1:]:
         power = _truncated_product(power, force, degree)  # f^k as a series in y
-        velocity = [v + w * q for v, q in zip(velocity, power)]
+        velocity = [v + w * q for v, q in zip(velocity, power, strict=True)]
     moments = forcing_moments(params, config)
     ubar = sum(velocity[j] * (-2.0 * config.orientation) ** j * moments[j] for j in range(1, degree + 1))
     return ubar, jnp.zeros_like(ubar)
@@ -208,8 +232,12 @@ def _rates(params, method, config):
     checked = params.validate()
     if method != "ode":
         checked = SwimmerParams(checked.eps, _check_stroke(checked, config), checked.forcing)
-    method_fn = {"closed": _closed, "quadrature": _quadrature, "stroke": partial(_quadrature, along_stroke=True),
-                 "ode": _ode}[method]
+    method_fn = {
+        "closed": _closed,
+        "quadrature": _quadrature,
+        "stroke": partial(_quadrature, along_stroke=True),
+        "ode": _ode,
+    }[method]
     out = jnp.stack(method_fn(checked, config))
     out = guard(params.guard(out), overflow_failure(out, "mean_velocity"))
     return out[0], out[1]
@@ -248,11 +276,16 @@ def _warn(where: str, params, config, ubar=None, drift=None) -> None:
         warnings.warn(
             f"{where}: under force actuation the separation drifts, d<L>/dt = {float(drift):.3e} ({ratio}): the "
             "stroke does not repeat, and Ubar is the midpoint's mean velocity while the pair spreads or closes. "
-            "actuation='length' prescribes a periodic stroke; mean_rates returns both rates.", DriftWarning, stacklevel=4)
+            "actuation='length' prescribes a periodic stroke; mean_rates returns both rates.",
+            DriftWarning,
+            stacklevel=4,
+        )
 
 
 @readable
-def mean_rates(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()) -> MeanRates:
+def mean_rates(
+    params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()
+) -> MeanRates:
     """Cycle-mean midpoint velocity Ubar and separation rate ``d<L>/dt`` (units of U_ch) by ``method``."""
     _check_inputs(params, method, config)
     ubar, drift = _rates_jit(params, method, config)
@@ -261,7 +294,9 @@ def mean_rates(params: SwimmerParams, method: str = "ode", config: SwimmerConfig
 
 
 @readable
-def mean_velocity(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()) -> jax.Array:
+def mean_velocity(
+    params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()
+) -> jax.Array:
     """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``METHODS``.
 
     jit-compiled once per (method, config, shapes); new parameter values reuse the compiled program.
@@ -282,7 +317,15 @@ def _mean_velocity(params, method, config):
 
 def _array_paths(params: SwimmerParams) -> tuple[str, ...]:
     """The dotted paths of every array leaf: eps, L and the forcing's arrays."""
-    return ("eps", "L", *(f"forcing.{name}" for name in vars(params.forcing) if isinstance(getattr(params.forcing, name), jax.Array)))
+    return (
+        "eps",
+        "L",
+        *(
+            f"forcing.{name}"
+            for name in vars(params.forcing)
+            if isinstance(getattr(params.forcing, name), jax.Array)
+        ),
+    )
 
 
 @eqx.filter_jit
@@ -292,25 +335,36 @@ def _value_and_gradient(params, method, config, mode, wrt):
         value, gradient = mean_velocity_sensitivities(params.validate(), config, paths)
         value = params.guard(value)
         if wrt is None:
-            gradient = eqx.tree_at(lambda p: [leaf_at(p, w) for w in paths], params, [gradient[w] for w in paths])
+            gradient = eqx.tree_at(
+                lambda p: [leaf_at(p, w) for w in paths], params, [gradient[w] for w in paths]
+            )
         return value, gradient
     if wrt is None:
-        fn, primal = (lambda p: _mean_velocity(p, method, config)), params  # noqa: E731
+        fn, primal = (lambda p: _mean_velocity(p, method, config)), params
     else:  # only the named leaves are differentiated: one tangent each in forward mode
+
         def fn(leaves):
-            return _mean_velocity(eqx.tree_at(lambda p: [leaf_at(p, w) for w in wrt], params, list(leaves)), method, config)
+            return _mean_velocity(
+                eqx.tree_at(lambda p: [leaf_at(p, w) for w in wrt], params, list(leaves)), method, config
+            )
 
         primal = tuple(params_leaf(params, w) for w in wrt)
     if mode == "forward":
         value, gradient = fn(primal), jax.jacfwd(fn)(primal)
     else:
         value, gradient = jax.value_and_grad(fn)(primal)
-    return value, gradient if wrt is None else dict(zip(wrt, gradient))
+    return value, gradient if wrt is None else dict(zip(wrt, gradient, strict=True))
 
 
 @readable
-def mean_velocity_grad(params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig(),
-                       *, mode: str = "forward", wrt: tuple[str, ...] | None = None):
+def mean_velocity_grad(
+    params: SwimmerParams,
+    method: str = "ode",
+    config: SwimmerConfig = SwimmerConfig(),
+    *,
+    mode: str = "forward",
+    wrt: tuple[str, ...] | None = None,
+):
     """``(Ubar, dUbar/dparams)``: the gradient a ``SwimmerParams`` of the same shape, or with ``wrt`` (leaf
     paths such as ``("eps", "L")`` or ``("forcing.sin",)``) a dict ``{path: dUbar/dleaf}``; compiled once.
 

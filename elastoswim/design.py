@@ -26,7 +26,7 @@ Half-wave antisymmetric designs (``odd_harmonics_only``) keep the actuation aske
 from __future__ import annotations
 
 import warnings
-from functools import lru_cache
+from functools import cache
 
 import equinox as eqx
 import jax
@@ -114,8 +114,14 @@ def _max_stroke(forcing: Fourier, orientation: int):
     return offset + jnp.max(jnp.abs(stroke - offset)) / jnp.cos(jnp.pi * forcing.harmonics / N)
 
 
-def feasible(forcing: Fourier, separation, constraints: Constraints, orientation: int = 1, sharpness=None,
-             actuation: str = "force") -> Fourier:
+def feasible(
+    forcing: Fourier,
+    separation,
+    constraints: Constraints,
+    orientation: int = 1,
+    sharpness=None,
+    actuation: str = "force",
+) -> Fourier:
     """Scale the forcing onto the constraint set (unchanged if it already satisfies every bound)."""
     scale = jnp.minimum(1.0, constraints.f_max / _peak_bound(forcing, sharpness))
     if constraints.max_power is not None:
@@ -127,7 +133,7 @@ def feasible(forcing: Fourier, separation, constraints: Constraints, orientation
     return Fourier(forcing.nu, scale * forcing.cos, scale * forcing.sin)
 
 
-@lru_cache(maxsize=None)
+@cache
 def default_optimizer(steps: int) -> optax.GradientTransformation:
     """Adam with a cosine-decayed rate (the decay settles the annealed, nearly non-smooth peak bound).
 
@@ -166,7 +172,9 @@ def optimise_forcing(
     (the scan then runs in ``PROGRESS_UPDATES`` pieces, drawn between them).
     """
     if not isinstance(params, SwimmerParams) or not isinstance(params.forcing, Fourier):
-        raise TypeError("optimise_forcing needs SwimmerParams with a Fourier forcing; use Fourier.from_sinusoid(nu, K)")
+        raise TypeError(
+            "optimise_forcing needs SwimmerParams with a Fourier forcing; use Fourier.from_sinusoid(nu, K)"
+        )
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     if method not in METHODS:
@@ -175,13 +183,22 @@ def optimise_forcing(
         raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
     if not tol > 0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
-    if (constraints.min_separation is not None and is_concrete(params.L)
-            and not float(params.L) > constraints.min_separation):
-        raise ValueError(f"L = {float(params.L):g} leaves no stroke above min_separation = {constraints.min_separation:g}")
+    if (
+        constraints.min_separation is not None
+        and is_concrete(params.L)
+        and not float(params.L) > constraints.min_separation
+    ):
+        raise ValueError(
+            f"L = {float(params.L):g} leaves no stroke above min_separation = {constraints.min_separation:g}"
+        )
     if config.actuation == "force" and not odd_harmonics_only:
-        warnings.warn("optimise_forcing: under force actuation a forcing with even harmonics drifts (<f^3> != 0 "
-                      "moves B on its own); optimising under actuation='length' instead, where the stroke is "
-                      "periodic (result.config)", DriftWarning, stacklevel=3)
+        warnings.warn(
+            "optimise_forcing: under force actuation a forcing with even harmonics drifts (<f^3> != 0 "
+            "moves B on its own); optimising under actuation='length' instead, where the stroke is "
+            "periodic (result.config)",
+            DriftWarning,
+            stacklevel=3,
+        )
         config = config.replace(actuation="length")
     optimizer = default_optimizer(steps) if optimizer is None else optimizer
     K = params.forcing.harmonics
@@ -191,18 +208,33 @@ def optimise_forcing(
     forcing = params.forcing
     raw = jnp.stack([forcing.cos, forcing.sin])
     state = optimizer.init(raw)
-    reference = jax.lax.stop_gradient(jnp.abs(_objective(_design(raw, params, mask, constraints, config),
-                                                         objective, method, config))) + 1e-300
+    reference = (
+        jax.lax.stop_gradient(
+            jnp.abs(_objective(_design(raw, params, mask, constraints, config), objective, method, config))
+        )
+        + 1e-300
+    )
     piece = -(-steps // PROGRESS_UPDATES) if progress else steps
     histories = []
     with Progress(steps, progress, label="optimise", unit="steps") as bar:
         for start in range(0, steps, piece):
-            (raw, state), history = _run(raw, state, sharpness[start:start + piece], reference, params, mask,
-                                         objective, method, config, constraints, optimizer)
+            (raw, state), history = _run(
+                raw,
+                state,
+                sharpness[start : start + piece],
+                reference,
+                params,
+                mask,
+                objective,
+                method,
+                config,
+                constraints,
+                optimizer,
+            )
             histories.append(history)
             bar.update(min(start + piece, steps))
     history = jax.tree.map(lambda *h: jnp.concatenate(h), *histories)
-    tail = history["objective"][-max(steps // 10, 1):]
+    tail = history["objective"][-max(steps // 10, 1) :]
     converged = jnp.abs(tail[-1] - tail[0]) <= tol * jnp.abs(tail[-1])
     return DesignResult(_design(raw, params, mask, constraints, config), config, history, converged)
 
@@ -210,8 +242,11 @@ def optimise_forcing(
 def _design(raw, params, mask, constraints, config, sharpness=None):
     """The feasible parameters of the raw coefficients ``raw`` (shape (2, K): cos, sin)."""
     shaped = Fourier(params.forcing.nu, raw[0] * mask, raw[1] * mask)
-    return SwimmerParams(params.eps, params.L,
-                         feasible(shaped, params.L, constraints, config.orientation, sharpness, config.actuation))
+    return SwimmerParams(
+        params.eps,
+        params.L,
+        feasible(shaped, params.L, constraints, config.orientation, sharpness, config.actuation),
+    )
 
 
 @eqx.filter_jit
@@ -219,7 +254,10 @@ def _run(raw, state, sharpness, reference, params, mask, objective, method, conf
     """``len(sharpness)`` optax steps in one ``lax.scan``; the history of each step."""
 
     def loss(raw, sharpness):  # normalised, so a default learning rate suits every eps and L
-        return -_objective(_design(raw, params, mask, constraints, config, sharpness), objective, method, config) / reference
+        return (
+            -_objective(_design(raw, params, mask, constraints, config, sharpness), objective, method, config)
+            / reference
+        )
 
     def step(carry, sharpness):
         raw, state = carry

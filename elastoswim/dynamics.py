@@ -104,7 +104,9 @@ def _scaled_rhs(params: SwimmerParams, config: SwimmerConfig):
             u_a, u_b = sphere_velocities(f, rest + y[1], eps, config, rate)
             stroke_rate = s * (u_b - u_a)
         else:
-            u_a, u_b = sphere_velocities(f, prescribed_separation(t, rest, forcing, config), eps, config, rate)
+            u_a, u_b = sphere_velocities(
+                f, prescribed_separation(t, rest, forcing, config), eps, config, rate
+            )
             stroke_rate = -2 * s * forcing(t)
         # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
         # error control acts on the drift itself, not on the stroke.
@@ -118,20 +120,34 @@ def _integrate(rhs, state0, separation, config: SwimmerConfig, saveat, norm=None
     (``separation(state) <= 2``, checked at the end of every step: a dip inside one step that recovers
     before its end is not seen); errors for contact and for a failed solve. Returns the solution's ys."""
     if config.step == "adaptive":
-        controller = diffrax.PIDController(rtol=config.rtol, atol=config.atol, **({} if norm is None else {"norm": norm}))
+        controller = diffrax.PIDController(
+            rtol=config.rtol, atol=config.atol, **({} if norm is None else {"norm": norm})
+        )
         dt0 = 1 / 64
     else:
         controller, dt0 = diffrax.ConstantStepSize(), 1 / config.steps_per_cycle
     solution = diffrax.diffeqsolve(
-        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)), SOLVERS[config.solver](), 0.0, float(config.cycles),
-        dt0, state0, saveat=saveat, stepsize_controller=controller, max_steps=config.max_steps,
-        adjoint=ADJOINTS[config.adjoint](), event=diffrax.Event(lambda tau, state, args, **kw: separation(state) - CONTACT),
+        diffrax.ODETerm(lambda tau, state, args: rhs(tau, state)),
+        SOLVERS[config.solver](),
+        0.0,
+        float(config.cycles),
+        dt0,
+        state0,
+        saveat=saveat,
+        stepsize_controller=controller,
+        max_steps=config.max_steps,
+        adjoint=ADJOINTS[config.adjoint](),
+        event=diffrax.Event(lambda tau, state, args, **kw: separation(state) - CONTACT),
         throw=False,
     )
-    ys = eqx.error_if(solution.ys, solution.result == diffrax.RESULTS.event_occurred,
-                      "the stroke brings the spheres into contact (L(t) <= 2): increase L or nu, or lower the amplitude")
+    ys = eqx.error_if(
+        solution.ys,
+        solution.result == diffrax.RESULTS.event_occurred,
+        "the stroke brings the spheres into contact (L(t) <= 2): increase L or nu, or lower the amplitude",
+    )
     return eqx.error_if(
-        ys, (solution.result != diffrax.RESULTS.successful) & (solution.result != diffrax.RESULTS.event_occurred),
+        ys,
+        (solution.result != diffrax.RESULTS.successful) & (solution.result != diffrax.RESULTS.event_occurred),
         f"the ODE solver failed (most often: it exhausted its step budget, max_steps={config.max_steps}); "
         "raise SwimmerConfig.max_steps, loosen rtol/atol, or use fewer cycles",
     )
@@ -142,8 +158,13 @@ def solve_cycles(params: SwimmerParams, config: SwimmerConfig, trajectory: bool 
     rest, forcing, period = params.L, params.forcing, params.forcing.period
     taus = jnp.linspace(0.0, config.cycles, config.cycles * config.saves_per_cycle + 1)
     saveat = diffrax.SaveAt(ts=taus) if trajectory else diffrax.SaveAt(t0=True, t1=True)
-    ys = period * _integrate(_scaled_rhs(params, config), jnp.zeros(2, dtype=params.eps.dtype),
-                             lambda state: rest + state[1] * period, config, saveat)
+    ys = period * _integrate(
+        _scaled_rhs(params, config),
+        jnp.zeros(2, dtype=params.eps.dtype),
+        lambda state: rest + state[1] * period,
+        config,
+        saveat,
+    )
     ts = taus * period if trajectory else jnp.array([0.0, config.cycles]) * period
     if config.actuation == "length" and trajectory:  # the prescribed stroke, exactly periodic
         ys = ys.at[:, 1].set(jax.vmap(lambda t: prescribed_separation(t, rest, forcing, config))(ts) - rest)
@@ -173,16 +194,24 @@ def mean_velocity_sensitivities(params: SwimmerParams, config: SwimmerConfig, pa
     def rhs(tau, z):
         columns = []
         for i in range(k):
-            primal, tangent = jax.jvp(lambda y, th: rhs_of(tau, y, th), (z[:2], flat), (z[2 + 2 * i:4 + 2 * i], basis[i]))
+            primal, tangent = jax.jvp(
+                lambda y, th: rhs_of(tau, y, th), (z[:2], flat), (z[2 + 2 * i : 4 + 2 * i], basis[i])
+            )
             columns.append(tangent)
         return jnp.concatenate([primal, *columns])
 
     period = params.forcing.period
     z0 = jnp.zeros(2 * (1 + k), dtype=flat.dtype)
-    zs = _integrate(rhs, z0, lambda z: params.L + z[1] * period, config, diffrax.SaveAt(t1=True),
-                    norm=lambda error: jnp.sqrt(jnp.mean(error[:2] ** 2)))  # rms over the state only
+    zs = _integrate(
+        rhs,
+        z0,
+        lambda z: params.L + z[1] * period,
+        config,
+        diffrax.SaveAt(t1=True),
+        norm=lambda error: jnp.sqrt(jnp.mean(error[:2] ** 2)),
+    )  # rms over the state only
     end = zs[-1].reshape(1 + k, 2) / config.cycles  # Ubar = Y_0(cycles)/cycles, and so its derivatives
-    return end[0, 0], dict(zip(paths, unravel(end[1:, 0])))
+    return end[0, 0], dict(zip(paths, unravel(end[1:, 0]), strict=True))
 
 
 @readable

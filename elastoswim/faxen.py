@@ -11,12 +11,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from jaxtyping import Array, ArrayLike, Float
 import jax
 import jax.numpy as jnp
+from jaxtyping import Array, ArrayLike, Float
 
-from ._validate import readable, as_real, eps_failure, finite_failure, guard, overflow_failure
+from ._validate import as_real, eps_failure, finite_failure, guard, overflow_failure, readable
 from .constants import FAXEN_P2_AXIAL, FAXEN_P2_LAPLACIAN, FAXEN_SPHERE, PAPER
+
 
 def second_derivative(u, x0, direction):
     """``(direction . grad)^2 u`` at x0, by forward-over-forward autodiff."""
@@ -24,7 +25,7 @@ def second_derivative(u, x0, direction):
     return jax.jvp(first, (x0,), (direction,))[1]
 
 
-def laplacian(u: Callable, x0: Float[ArrayLike, "3"]) -> Float[Array, "3"]:
+def laplacian(u: Callable, x0: Float[ArrayLike, 3]) -> Float[Array, 3]:
     """Laplacian of a vector field ``u: (3,) -> (3,)`` at a point x0 of shape (3,)."""
     axes = jnp.eye(3, dtype=jnp.result_type(x0))
     return sum(second_derivative(u, x0, axes[i]) for i in range(3))
@@ -38,22 +39,25 @@ def _point(x0, where):
 
 
 @readable
-def faxen(u: Callable, x0: Float[ArrayLike, "3"], coeff: Float[ArrayLike, ""]) -> Float[Array, "3"]:
+def faxen(u: Callable, x0: Float[ArrayLike, 3], coeff: Float[ArrayLike, ""]) -> Float[Array, 3]:
     """``u(x0) + coeff * Lap u(x0)`` for an ambient flow ``u`` at a sphere centre x0 (shape (3,))."""
     x0, coeff = _point(x0, "faxen"), as_real(coeff, "faxen")
     out = u(x0) + coeff * laplacian(u, x0)
-    return guard(out, finite_failure(x0, "x0"), finite_failure(coeff, "coeff"), overflow_failure(out, "faxen"))
+    return guard(
+        out, finite_failure(x0, "x0"), finite_failure(coeff, "coeff"), overflow_failure(out, "faxen")
+    )
 
 
 @readable
-def faxen_rigid(u: Callable, x0: Float[ArrayLike, "3"]) -> Float[Array, "3"]:
+def faxen_rigid(u: Callable, x0: Float[ArrayLike, 3]) -> Float[Array, 3]:
     """Velocity of a force-free rigid unit sphere at x0 in the ambient flow u: Faxen's law, c = 1/6."""
     return faxen(u, x0, float(FAXEN_SPHERE))
 
 
 @readable
-def faxen_paper_elastic(u: Callable, x0: Float[ArrayLike, "3"], f_b: Float[ArrayLike, ""],
-                        eps: Float[ArrayLike, ""]) -> Float[Array, "3"]:
+def faxen_paper_elastic(
+    u: Callable, x0: Float[ArrayLike, 3], f_b: Float[ArrayLike, ""], eps: Float[ArrayLike, ""]
+) -> Float[Array, 3]:
     """The paper's Faxen operator of the elastic sphere B, ``c = 1/6 + (31/228) eps^2 f_B^2``.
 
     Variant "paper" (section 3), with the f_B^2 that the O(eps^2) shape carries (docs/physics.md section 2).
@@ -65,7 +69,7 @@ def faxen_paper_elastic(u: Callable, x0: Float[ArrayLike, "3"], f_b: Float[Array
 
 
 @readable
-def faxen_deformed(u: Callable, x0: Float[ArrayLike, "3"], delta: Float[ArrayLike, ""]) -> Float[Array, ""]:
+def faxen_deformed(u: Callable, x0: Float[ArrayLike, 3], delta: Float[ArrayLike, ""]) -> Float[Array, ""]:
     """Axial velocity of a force-free sphere ``r = 1 + delta P2`` at x0 in an axisymmetric flow u.
 
     ``U_z = v_z + (1/6)(1 - delta) Lap v_z + (delta/2) d_zz v_z`` to O(delta) (docs/physics.md section 2);
@@ -76,7 +80,11 @@ def faxen_deformed(u: Callable, x0: Float[ArrayLike, "3"], delta: Float[ArrayLik
     uz = lambda x: u(x)[2]  # noqa: E731
     lap = laplacian(lambda x: u(x)[2:], x0)[0]
     dzz = second_derivative(uz, x0, axial)
-    out = uz(x0) + float(FAXEN_SPHERE) * (1.0 + float(6 * FAXEN_P2_LAPLACIAN) * delta) * lap + float(
-        FAXEN_P2_AXIAL
-    ) * delta * dzz
-    return guard(out, finite_failure(x0, "x0"), finite_failure(delta, "delta"), overflow_failure(out, "faxen_deformed"))
+    out = (
+        uz(x0)
+        + float(FAXEN_SPHERE) * (1.0 + float(6 * FAXEN_P2_LAPLACIAN) * delta) * lap
+        + float(FAXEN_P2_AXIAL) * delta * dzz
+    )
+    return guard(
+        out, finite_failure(x0, "x0"), finite_failure(delta, "delta"), overflow_failure(out, "faxen_deformed")
+    )

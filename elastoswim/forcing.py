@@ -12,14 +12,14 @@ from __future__ import annotations
 
 import abc
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import ModelError, as_real, finite_failure, guard, is_concrete, require_float64
+from ._validate import ModelError, as_real, finite_failure, is_concrete, require_float64
 
 # A callable's periodicity and zero mean are checked at this many points of one period; both must
 # hold to this fraction of max|f| (round-off in a user's formula, not a modelling tolerance).
@@ -32,8 +32,12 @@ MEAN_TOLERANCE = 1e-6
 
 def frequency_failures(nu):
     """nu must be finite and > 0, with a finite period (nu = 1e-308 would give 2 pi / nu = inf)."""
-    return [(~jnp.all((nu > 0) & jnp.isfinite(nu) & jnp.isfinite(2 * jnp.pi / nu)),
-             "forcing frequency nu must be finite and > 0 (with a finite period 2 pi / nu)")]
+    return [
+        (
+            ~jnp.all((nu > 0) & jnp.isfinite(nu) & jnp.isfinite(2 * jnp.pi / nu)),
+            "forcing frequency nu must be finite and > 0 (with a finite period 2 pi / nu)",
+        )
+    ]
 
 
 def _eager_frequency(nu, where: str):
@@ -42,8 +46,10 @@ def _eager_frequency(nu, where: str):
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
             ok = np.all((np.asarray(nu) > 0) & np.isfinite(2 * np.pi / np.asarray(nu)))
         if not ok:
-            raise ModelError(f"{where}: forcing frequency nu must be finite and > 0 (with a finite period 2 pi / nu), "
-                             f"got {np.asarray(nu)}")
+            raise ModelError(
+                f"{where}: forcing frequency nu must be finite and > 0 (with a finite period 2 pi / nu), "
+                f"got {np.asarray(nu)}"
+            )
     return nu
 
 
@@ -148,13 +154,15 @@ class Fourier(AbstractForcing):
         self.sin = as_real(sin, "Fourier.sin")
         # (K,) for one forcing; (batch..., K) with nu of shape (batch...) for a pre-batched sweep.
         if self.cos.ndim < 1 or self.cos.shape != self.sin.shape or self.cos.shape[:-1] != self.nu.shape:
-            raise ValueError("Fourier.cos and Fourier.sin must both have shape (K,) (or (batch..., K) with nu of shape "
-                             f"(batch...)), got {self.cos.shape} and {self.sin.shape} with nu {self.nu.shape}")
+            raise ValueError(
+                "Fourier.cos and Fourier.sin must both have shape (K,) (or (batch..., K) with nu of shape "
+                f"(batch...)), got {self.cos.shape} and {self.sin.shape} with nu {self.nu.shape}"
+            )
         if self.cos.shape[-1] < 1:
             raise ValueError("Fourier needs at least one harmonic (K >= 1)")
 
     @staticmethod
-    def from_sinusoid(nu, harmonics: int, amplitude=1.0) -> "Fourier":
+    def from_sinusoid(nu, harmonics: int, amplitude=1.0) -> Fourier:
         sin = jnp.zeros(harmonics).at[0].set(amplitude)
         return Fourier(nu, jnp.zeros(harmonics), sin)
 
@@ -188,11 +196,19 @@ class Fourier(AbstractForcing):
 
     def peak(self):
         """``max |f|`` on a fine grid of one period (host value, for warnings)."""
-        phase = np.linspace(0.0, 2 * np.pi, 8 * self.harmonics + 65)[:, None] * np.arange(1, self.harmonics + 1)
-        return float(np.max(np.abs(np.cos(phase) @ np.asarray(self.cos) + np.sin(phase) @ np.asarray(self.sin))))
+        phase = np.linspace(0.0, 2 * np.pi, 8 * self.harmonics + 65)[:, None] * np.arange(
+            1, self.harmonics + 1
+        )
+        return float(
+            np.max(np.abs(np.cos(phase) @ np.asarray(self.cos) + np.sin(phase) @ np.asarray(self.sin)))
+        )
 
     def failures(self):
-        return [*frequency_failures(self.nu), finite_failure(self.cos, "Fourier.cos"), finite_failure(self.sin, "Fourier.sin")]
+        return [
+            *frequency_failures(self.nu),
+            finite_failure(self.cos, "Fourier.cos"),
+            finite_failure(self.sin, "Fourier.sin"),
+        ]
 
 
 class Periodic(AbstractForcing):
@@ -246,10 +262,14 @@ class Periodic(AbstractForcing):
         return [
             *frequency_failures(nu),
             (~jnp.all(jnp.isfinite(values) & jnp.isfinite(shifted)), "forcing f(t) must be finite"),
-            (jnp.max(jnp.abs(shifted - values)) > PERIODIC_TOLERANCE * scale,
-             "forcing f(t) is not periodic with period 2 pi / nu"),
-            (jnp.abs(jnp.mean(values)) > MEAN_TOLERANCE * scale,
-             "forcing f(t) must have zero mean over a period (a mean force drives the spheres apart or together)"),
+            (
+                jnp.max(jnp.abs(shifted - values)) > PERIODIC_TOLERANCE * scale,
+                "forcing f(t) is not periodic with period 2 pi / nu",
+            ),
+            (
+                jnp.abs(jnp.mean(values)) > MEAN_TOLERANCE * scale,
+                "forcing f(t) must have zero mean over a period (a mean force drives the spheres apart or together)",
+            ),
         ]
 
 

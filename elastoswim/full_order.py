@@ -72,7 +72,7 @@ class FullOrderTable:
         """``Uhat_mid,odd(s)`` at ``loads`` (n, m): ``(U_mid(f=1) + U_mid(f=-1))/2`` at eps = s."""
         m = self.loads.size
         mid = (self.A + self.B) / 2
-        return (mid[:, m + 1:] - mid[:, m - 1::-1]) / 2
+        return (mid[:, m + 1 :] - mid[:, m - 1 :: -1]) / 2
 
     def reach(self) -> np.ndarray:
         """The largest load solved at each L (n,): the fixed point converges more slowly as s grows, and
@@ -89,8 +89,11 @@ class FullOrderTable:
             design = loads[:, None] ** (2 * np.arange(min(terms, loads.size)) + 1)
             coefficients = np.linalg.lstsq(design, values, rcond=None)[0]
             residual = float(np.max(np.abs(design @ coefficients - values)))
-            bars = [(mesh + far) / abs(np.interp(load, loads, values))
-                    for load, (mesh, far) in self.errors[i].items() if np.isfinite(mesh + far)]
+            bars = [
+                (mesh + far) / abs(np.interp(load, loads, values))
+                for load, (mesh, far) in self.errors[i].items()
+                if np.isfinite(mesh + far)
+            ]
             out.append(OddPart(float(self.L[i]), coefficients, residual, float(max(bars, default=np.nan))))
         return tuple(out)
 
@@ -120,7 +123,11 @@ def _entry_arrays(entry: dict, loads: list[float]):
     def solve(s, sign):
         return solves.get(repr(s), {}).get(sign, nan)
 
-    rows = [(-s, solve(s, "-")) for s in reversed(loads)] + [(0.0, solves["0"])] + [(s, solve(s, "+")) for s in loads]
+    rows = (
+        [(-s, solve(s, "-")) for s in reversed(loads)]
+        + [(0.0, solves["0"])]
+        + [(s, solve(s, "+")) for s in loads]
+    )
     # U = f Uhat(eps f): at f = +1 Uhat = U; at f = -1 (s_signed = -s) Uhat = -U.
     sign = np.array([-1.0 if s < 0 else 1.0 for s, _ in rows])
     A = sign * np.array([r["U_A"] for _, r in rows])
@@ -143,7 +150,9 @@ def load_table(path: str | Path = TABLE) -> FullOrderTable:
     """The stored table (``FileNotFoundError`` with the command that regenerates it, if it is missing)."""
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(f"{path}: the full-order table is missing; regenerate it with `make reference`")
+        raise FileNotFoundError(
+            f"{path}: the full-order table is missing; regenerate it with `make reference`"
+        )
     data = json.loads(path.read_text())
     loads = [float(s) for s in data["loads"]]
     arrays = [_entry_arrays(entry, loads) for entry in data["entries"]]
@@ -151,16 +160,28 @@ def load_table(path: str | Path = TABLE) -> FullOrderTable:
     for entry in data["entries"]:
         fine = entry["solves"]
         coarse, far = entry["errors"]["coarse"]["solves"], entry["errors"]["coarse_far"]["solves"]
-        errors.append({load: (abs(_odd_even_part(fine, load) - _odd_even_part(coarse, load)),
-                              abs(_odd_even_part(far, load) - _odd_even_part(coarse, load)))
-                       for load in data["error_loads"]})
+        errors.append(
+            {
+                load: (
+                    abs(_odd_even_part(fine, load) - _odd_even_part(coarse, load)),
+                    abs(_odd_even_part(far, load) - _odd_even_part(coarse, load)),
+                )
+                for load in data["error_loads"]
+            }
+        )
     return FullOrderTable(
-        L=np.array([entry["L"] for entry in data["entries"]]), loads=np.array(loads),
+        L=np.array([entry["L"] for entry in data["entries"]]),
+        loads=np.array(loads),
         s_signed=np.concatenate([-np.array(loads[::-1]), [0.0], loads]),
-        A=np.array([a[0] for a in arrays]), B=np.array([a[1] for a in arrays]),
-        shape=np.array([a[2] for a in arrays]), errors=tuple(errors), seconds=np.array([a[3] for a in arrays]),
+        A=np.array([a[0] for a in arrays]),
+        B=np.array([a[1] for a in arrays]),
+        shape=np.array([a[2] for a in arrays]),
+        errors=tuple(errors),
+        seconds=np.array([a[3] for a in arrays]),
         dofs=np.array([entry["dofs"] for entry in data["entries"]]),
-        meta=dict(resolution=data["entries"][0]["resolution"], machine=data.get("machine"), seconds=data["seconds"]),
+        meta=dict(
+            resolution=data["entries"][0]["resolution"], machine=data.get("machine"), seconds=data["seconds"]
+        ),
     )
 
 
@@ -210,8 +231,15 @@ def compare(table: FullOrderTable | None = None, eps=EPS) -> Comparison:
         for variant in ("paper", "consistent"):
             config = SwimmerConfig(variant=variant, sliding=False)
             for method in ("closed", "quadrature"):
-                models[(variant, method)] = np.array([[float(mean_velocity(
-                    SwimmerParams(e, L, Sinusoid(COMPARISON_NU)), method, config)) for e in eps] for L in table.L])
+                models[(variant, method)] = np.array(
+                    [
+                        [
+                            float(mean_velocity(SwimmerParams(e, L, Sinusoid(COMPARISON_NU)), method, config))
+                            for e in eps
+                        ]
+                        for L in table.L
+                    ]
+                )
     return Comparison(table.L, eps, full, error, models)
 
 
@@ -238,9 +266,13 @@ def model_error(variant: str, eps: float, L: float) -> float | None:
     j = min(int(np.searchsorted(log_eps, np.log(eps), side="right")) - 1, log_eps.size - 2)
     u = (np.log(L) - log_L[i]) / (log_L[i + 1] - log_L[i])
     v = (np.log(eps) - log_eps[j]) / (log_eps[j + 1] - log_eps[j])
-    corners = errors[i:i + 2, j:j + 2]
+    corners = errors[i : i + 2, j : j + 2]
     if not np.all(np.isfinite(corners)):
         return None
-    value = (1 - u) * (1 - v) * corners[0, 0] + u * (1 - v) * corners[1, 0] + (1 - u) * v * corners[0, 1] \
+    value = (
+        (1 - u) * (1 - v) * corners[0, 0]
+        + u * (1 - v) * corners[1, 0]
+        + (1 - u) * v * corners[0, 1]
         + u * v * corners[1, 1]
+    )
     return float(value)

@@ -43,17 +43,22 @@ class SwimmerParams(eqx.Module):
         self.L = as_real(L, "SwimmerParams.L")
         self.forcing = Sinusoid() if forcing is None else forcing
         if not isinstance(self.forcing, AbstractForcing):
-            raise TypeError("forcing must be a forcing profile (an AbstractForcing: Sinusoid, Fourier or Periodic)")
+            raise TypeError(
+                "forcing must be a forcing profile (an AbstractForcing: Sinusoid, Fourier or Periodic)"
+            )
 
     def failures(self):
         """``(predicate, message)`` pairs, true where a parameter is outside the model's domain."""
         return [
             eps_failure(self.eps),
-            (~jnp.all((self.L > CONTACT) & jnp.isfinite(self.L)), "L must be finite and > 2: spheres of radius 1 overlap at L <= 2"),
+            (
+                ~jnp.all((self.L > CONTACT) & jnp.isfinite(self.L)),
+                "L must be finite and > 2: spheres of radius 1 overlap at L <= 2",
+            ),
             *self.forcing.failures(),
         ]
 
-    def validate(self) -> "SwimmerParams":
+    def validate(self) -> SwimmerParams:
         """The same parameters with every check on ``L`` (used by every method): at the start of a
         computation, so a bad input stops it early; ``guard`` the result as well."""
         return eqx.tree_at(lambda p: p.L, self, guard(self.L, *self.failures()))
@@ -79,8 +84,10 @@ def params_leaf(params: SwimmerParams, path: str) -> jax.Array:
     except AttributeError:
         node = None
     if not isinstance(node, jax.Array):
-        raise ValueError(f"{path!r} is not an array leaf of {type(params).__name__} "
-                         f"(e.g. 'eps', 'L', 'forcing.nu', 'forcing.amplitude', 'forcing.sin')")
+        raise ValueError(
+            f"{path!r} is not an array leaf of {type(params).__name__} "
+            f"(e.g. 'eps', 'L', 'forcing.nu', 'forcing.amplitude', 'forcing.sin')"
+        )
     return node
 
 
@@ -157,19 +164,36 @@ class SwimmerConfig:
             return isinstance(value, bool)
 
         def positive(value):
-            return isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < float("inf")
+            return (
+                isinstance(value, (int, float)) and not isinstance(value, bool) and 0 < value < float("inf")
+            )
 
         checks = {
             "order must be an integer in 0..3": integer(self.order, 0) and self.order <= 3,
             "faxen, far_field, deformation, strain, reflection and sliding must be True or False": all(
-                flag(v) for v in (self.faxen, self.far_field, self.deformation, self.strain, self.reflection,
-                                  self.sliding)),
+                flag(v)
+                for v in (
+                    self.faxen,
+                    self.far_field,
+                    self.deformation,
+                    self.strain,
+                    self.reflection,
+                    self.sliding,
+                )
+            ),
             "variant 'calibrated' is fitted with every coupling of the consistent model: it needs order=3, "
             "faxen, deformation, strain and reflection on and far_field off (sliding, a rate effect the "
-            "quasi-static full solution does not have, may be switched)": self.variant != "calibrated" or (
-                self.order == 3 and self.faxen and self.deformation and self.strain and self.reflection
-                and not self.far_field),
-            "orientation must be +1 or -1": self.orientation in (1, -1) and not isinstance(self.orientation, bool),
+            "quasi-static full solution does not have, may be switched)": self.variant != "calibrated"
+            or (
+                self.order == 3
+                and self.faxen
+                and self.deformation
+                and self.strain
+                and self.reflection
+                and not self.far_field
+            ),
+            "orientation must be +1 or -1": self.orientation in (1, -1)
+            and not isinstance(self.orientation, bool),
             f"solver must be one of {sorted(SOLVER_NAMES)}": self.solver in SOLVER_NAMES,
             f"adjoint must be one of {sorted(ADJOINT_NAMES)}": self.adjoint in ADJOINT_NAMES,
             "step must be 'adaptive' or 'constant'": self.step in ("adaptive", "constant"),
@@ -179,13 +203,17 @@ class SwimmerConfig:
             "actuation must be 'force' or 'length'": self.actuation in ("force", "length"),
             "rtol and atol must be finite and > 0": positive(self.rtol) and positive(self.atol),
             "cycles, steps_per_cycle, saves_per_cycle and max_steps must be integers >= 1": all(
-                integer(v, 1) for v in (self.cycles, self.steps_per_cycle, self.saves_per_cycle, self.max_steps)),
+                integer(v, 1)
+                for v in (self.cycles, self.steps_per_cycle, self.saves_per_cycle, self.max_steps)
+            ),
             f"quadrature_points must be an integer >= {MIN_QUADRATURE_POINTS} (the fewest that integrate the "
-            "degree-4 velocity polynomial of a sinusoid exactly)": integer(self.quadrature_points, MIN_QUADRATURE_POINTS),
+            "degree-4 velocity polynomial of a sinusoid exactly)": integer(
+                self.quadrature_points, MIN_QUADRATURE_POINTS
+            ),
         }
         for message, ok in checks.items():
             if not ok:
                 raise ValueError(f"SwimmerConfig: {message}")
 
-    def replace(self, **changes) -> "SwimmerConfig":
+    def replace(self, **changes) -> SwimmerConfig:
         return replace(self, **changes)

@@ -17,6 +17,7 @@ value, not that a constant equals itself:
 from __future__ import annotations
 
 import ast
+import itertools
 import json
 import warnings
 from fractions import Fraction
@@ -68,7 +69,7 @@ def aspect2(variant: str) -> float:
     twice (the ratio of polynomials has every even power of eps: the eps^2 and eps^4 terms are removed)."""
     values = [(1 - float(sphere.aspect_ratio(1.0, eps, variant=variant))) / eps**2 for eps in RICHARDSON_EPS]
     for power in (2, 4):  # halving eps: c + a eps^power -> (2^power fine - coarse) / (2^power - 1)
-        values = [(2**power * fine - coarse) / (2**power - 1) for coarse, fine in zip(values, values[1:])]
+        values = [(2**power * fine - coarse) / (2**power - 1) for coarse, fine in itertools.pairwise(values)]
     return values[0]
 
 
@@ -86,7 +87,11 @@ def stresslet3(variant: str) -> float:
 def paper_faxen_coefficient(eps: float = 0.1) -> float:
     """``c`` in the paper's ``F_B = 1 + (1/6 + c eps^2 f_B^2) Lap``, from the operator on ``(0, 0, z^2)``."""
     z0 = 3.0
-    value = float(faxen_paper_elastic(lambda x: jnp.zeros(3).at[2].set(x[2] ** 2), jnp.array([0.0, 0.0, z0]), 1.0, eps)[2])
+    value = float(
+        faxen_paper_elastic(lambda x: jnp.zeros(3).at[2].set(x[2] ** 2), jnp.array([0.0, 0.0, z0]), 1.0, eps)[
+            2
+        ]
+    )
     return ((value - z0**2) / 2 - 1 / 6) / eps**2
 
 
@@ -102,26 +107,62 @@ def swimming(variant: str, power: int) -> float:
 def paper_table() -> list[dict]:
     """Rows ``{quantity, printed, paper, consistent, verdict}`` (None where a variant has no such number)."""
     rows = [
-        ("U_2 (U = f [1 + U_2 f^2 eps^2])", Fraction(-31, 380), velocity2, "differs: first-Piola balance (docs/physics.md 1)"),
+        (
+            "U_2 (U = f [1 + U_2 f^2 eps^2])",
+            Fraction(-31, 380),
+            velocity2,
+            "differs: first-Piola balance (docs/physics.md 1)",
+        ),
         ("aspect ratio 1 - c f^2 eps^2: c", Fraction(93, 152), aspect2, "differs: follows s^(2)"),
-        ("P3 coefficient of s^(3)", PAPER.shape[3].legendre()[3], shape3, "differs: first-Piola balance (docs/physics.md 1)"),
-        ("stresslet of v^(3): -r^2 v_r / (3C^2-1)", STRESSLET3_PAPER, stresslet3,
-         "differs: the gauge (P1) part of s^(3) (docs/physics.md 1)"),
-        ("Faxen F_B: c in (1/6 + c eps^2 f_B^2) Lap", PAPER.faxen_b2,
-         lambda variant: paper_faxen_coefficient() if variant == "paper" else None,
-         "replaced: Faxen law of the P2 shape (docs/physics.md 2)"),
-        ("Ubar L^2 / eps^3 (sinusoid)", Fraction(24993, 136192), lambda variant: swimming(variant, 3),
-         "differs: consistent Ubar = (3/16) eps/L^2 (docs/physics.md 2)"),
-        ("Ubar L^2 / eps (sinusoid)", None, lambda variant: swimming(variant, 1), "consistent leading order 3/16"),
+        (
+            "P3 coefficient of s^(3)",
+            PAPER.shape[3].legendre()[3],
+            shape3,
+            "differs: first-Piola balance (docs/physics.md 1)",
+        ),
+        (
+            "stresslet of v^(3): -r^2 v_r / (3C^2-1)",
+            STRESSLET3_PAPER,
+            stresslet3,
+            "differs: the gauge (P1) part of s^(3) (docs/physics.md 1)",
+        ),
+        (
+            "Faxen F_B: c in (1/6 + c eps^2 f_B^2) Lap",
+            PAPER.faxen_b2,
+            lambda variant: paper_faxen_coefficient() if variant == "paper" else None,
+            "replaced: Faxen law of the P2 shape (docs/physics.md 2)",
+        ),
+        (
+            "Ubar L^2 / eps^3 (sinusoid)",
+            Fraction(24993, 136192),
+            lambda variant: swimming(variant, 3),
+            "differs: consistent Ubar = (3/16) eps/L^2 (docs/physics.md 2)",
+        ),
+        (
+            "Ubar L^2 / eps (sinusoid)",
+            None,
+            lambda variant: swimming(variant, 1),
+            "consistent leading order 3/16",
+        ),
     ]
     table = []
     for name, printed, read_off, verdict in rows:
         values = {variant: read_off(variant) for variant in VARIANTS}
-        reproduced = (printed is not None and values["paper"] is not None
-                      and abs(values["paper"] - float(printed)) <= REPRODUCED * abs(float(printed)))
-        table.append(dict(quantity=name, printed=None if printed is None else float(printed),
-                          printed_exact=None if printed is None else str(printed), **values, reproduced=reproduced,
-                          verdict=verdict))
+        reproduced = (
+            printed is not None
+            and values["paper"] is not None
+            and abs(values["paper"] - float(printed)) <= REPRODUCED * abs(float(printed))
+        )
+        table.append(
+            dict(
+                quantity=name,
+                printed=None if printed is None else float(printed),
+                printed_exact=None if printed is None else str(printed),
+                **values,
+                reproduced=reproduced,
+                verdict=verdict,
+            )
+        )
     return table
 
 
@@ -152,16 +193,22 @@ def full_order_section() -> tuple[list[str], dict]:
             full, error = comparison.full[i, j], comparison.error[i, j]
             if not np.isfinite(full):
                 continue
-            cells = [f"{comparison.models[key][i, j]:.4g} ({comparison.models[key][i, j] / full - 1:+.1e})"
-                     for key in (("consistent", "quadrature"), ("consistent", "closed"), ("paper", "quadrature"))]
+            cells = [
+                f"{comparison.models[key][i, j]:.4g} ({comparison.models[key][i, j] / full - 1:+.1e})"
+                for key in (("consistent", "quadrature"), ("consistent", "closed"), ("paper", "quadrature"))
+            ]
             cells.append(f"{left_out[i, j]:+.1e}" if np.isfinite(left_out[i, j]) else "not fitted")
-            lines.append(f"| {comparison.L[i]:g} | {e:g} | {full:.5g} ({error:.1e}) | " + " | ".join(cells) + " |")
+            lines.append(
+                f"| {comparison.L[i]:g} | {e:g} | {full:.5g} ({error:.1e}) | " + " | ".join(cells) + " |"
+            )
     verdict = {}
     for variant in ("consistent", "paper"):
         for tolerance in (0.01, 0.1):
             within = comparison.within(variant, tolerance) & np.isfinite(comparison.full)
             verdict[f"{variant} within {tolerance:.0%}"] = [
-                (float(comparison.L[i]), float(comparison.eps[j])) for i, j in zip(*np.nonzero(within), strict=True)]
+                (float(comparison.L[i]), float(comparison.eps[j]))
+                for i, j in zip(*np.nonzero(within), strict=True)
+            ]
     finite = np.isfinite(comparison.full)
     consistent = np.abs(comparison.relative("consistent"))[finite]
     paper = np.abs(comparison.relative("paper"))[finite]
@@ -185,20 +232,31 @@ def full_order_section() -> tuple[list[str], dict]:
     def model_l2(n, L):  # L^2 c_n(L) of the consistent model's velocity tables
         return laurent_sum(model[n], L) * L**2
 
-    lines += ["", "The odd part of the midpoint velocity in s = eps f, `c1 s + c3 s^3 + c5 s^5`, per L, beside the "
-              "consistent model's (`c1` exact through 1/L^6, `c3` through 1/L^2: `L^2 c3 -> a_3 = 82533/161728`; "
-              "docs/physics.md section 2.5):", "",
-              "| L | c1 L^2 full | c1 L^2 consistent | c3 L^2 full | c3 L^2 consistent | largest load solved |",
-              "|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "The odd part of the midpoint velocity in s = eps f, `c1 s + c3 s^3 + c5 s^5`, per L, beside the "
+        "consistent model's (`c1` exact through 1/L^6, `c3` through 1/L^2: `L^2 c3 -> a_3 = 82533/161728`; "
+        "docs/physics.md section 2.5):",
+        "",
+        "| L | c1 L^2 full | c1 L^2 consistent | c3 L^2 full | c3 L^2 consistent | largest load solved |",
+        "|---|---|---|---|---|---|",
+    ]
     for i in order:
         L = parts[i].L
-        lines.append(f"| {L:g} | {parts[i].coefficients[0] * L**2:.6f} | {model_l2(1, L):.6f} | "
-                     f"{parts[i].coefficients[1] * L**2:.4f} | {model_l2(3, L):.4f} | {table.reach()[i]:g} |")
-    data = dict(L=comparison.L.tolist(), eps=comparison.eps.tolist(), full=comparison.full.tolist(),
-                error=comparison.error.tolist(),
-                models={f"{v} {m}": comparison.models[(v, m)].tolist() for v, m in comparison.models},
-                verdict=verdict, c1L2=[p.coefficients[0] * p.L**2 for p in parts],
-                c3L2=[p.coefficients[1] * p.L**2 for p in parts])
+        lines.append(
+            f"| {L:g} | {parts[i].coefficients[0] * L**2:.6f} | {model_l2(1, L):.6f} | "
+            f"{parts[i].coefficients[1] * L**2:.4f} | {model_l2(3, L):.4f} | {table.reach()[i]:g} |"
+        )
+    data = dict(
+        L=comparison.L.tolist(),
+        eps=comparison.eps.tolist(),
+        full=comparison.full.tolist(),
+        error=comparison.error.tolist(),
+        models={f"{v} {m}": comparison.models[(v, m)].tolist() for v, m in comparison.models},
+        verdict=verdict,
+        c1L2=[p.coefficients[0] * p.L**2 for p in parts],
+        c3L2=[p.coefficients[1] * p.L**2 for p in parts],
+    )
     return lines, data
 
 
@@ -235,16 +293,27 @@ def write_report(out: Path, timings: dict, quick: bool, scripts: dict[str, Path]
     ]
     for row in table:
         mark = " (reproduced)" if row["reproduced"] else ""
-        lines.append(f"| {row['quantity']} | {_fmt(row['printed'], row['printed_exact'])} | {_fmt(row['paper'])}{mark} | "
-                     f"{_fmt(row['consistent'])} | {row['verdict']} |")
+        lines.append(
+            f"| {row['quantity']} | {_fmt(row['printed'], row['printed_exact'])} | {_fmt(row['paper'])}{mark} | "
+            f"{_fmt(row['consistent'])} | {row['verdict']} |"
+        )
     full_lines, full_data = full_order_section()
     lines += ["", *full_lines, "", "## Figures", ""]
     for name in figures:
         lines += [f"### {_caption(scripts.get(Path(name).stem), name)}", "", f"![{name}]({name})", ""]
     total = sum(timings.values())
-    lines += ["", f"Generated in {total:.1f} s{' (quick mode)' if quick else ''}: "
-              + ", ".join(f"{name} {seconds:.0f} s" for name, seconds in timings.items()) + "."]
+    lines += [
+        "",
+        f"Generated in {total:.1f} s{' (quick mode)' if quick else ''}: "
+        + ", ".join(f"{name} {seconds:.0f} s" for name, seconds in timings.items())
+        + ".",
+    ]
     (out / "report.md").write_text("\n".join(lines) + "\n")
-    (out / "report.json").write_text(json.dumps({"table": table, "full_order": full_data, "figures": figures,
-                                                 "timings": timings}, indent=1, default=_json_number))
+    (out / "report.json").write_text(
+        json.dumps(
+            {"table": table, "full_order": full_data, "figures": figures, "timings": timings},
+            indent=1,
+            default=_json_number,
+        )
+    )
     return out / "report.md"

@@ -38,7 +38,7 @@ Closer, pass more: the functions raise unless ``2 terms alpha >= 36`` (``h = 1e-
 from __future__ import annotations
 
 import warnings
-from functools import lru_cache
+from functools import cache
 
 import equinox as eqx
 import jax
@@ -66,8 +66,11 @@ def _check_terms(terms) -> int:
 
 def _check_domain(L, where: str):
     """``L`` unchanged, with an error (raised under jit, vmap and grad too) unless finite and > 2."""
-    return eqx.error_if(L, ~(L > CONTACT) | ~jnp.isfinite(L),
-                        f"{where}: L must be finite and > 2: spheres of radius 1 overlap at L <= 2")
+    return eqx.error_if(
+        L,
+        ~(L > CONTACT) | ~jnp.isfinite(L),
+        f"{where}: L must be finite and > 2: spheres of radius 1 overlap at L <= 2",
+    )
 
 
 def _sinh_minus_identity(y):
@@ -89,9 +92,12 @@ def _drag_series(L, terms: int, approach: bool, where: str):
     u = 0.5 * L - 1.0  # half the gap: accurate near contact, where cosh(alpha) - 1 is all that matters
     s = jnp.sqrt(u) * jnp.sqrt(u + 2.0)  # sinh(alpha), without forming (L/2)^2 (no overflow)
     alpha = jnp.log1p(u + s)  # arccosh(L/2), accurate as alpha -> 0
-    alpha = eqx.error_if(alpha, jnp.any(2 * terms * alpha < _TAIL_EXPONENT),
-                         f"{where}: L is too close to contact for terms={terms}: pass terms >= 18/alpha, "
-                         "alpha = arccosh(L/2) (about 18/sqrt(L - 2))")
+    alpha = eqx.error_if(
+        alpha,
+        jnp.any(2 * terms * alpha < _TAIL_EXPONENT),
+        f"{where}: L is too close to contact for terms={terms}: pass terms >= 18/alpha, "
+        "alpha = arccosh(L/2) (about 18/sqrt(L - 2))",
+    )
     s_over_e = s / (0.5 * L + s)  # sinh(alpha) e^(-alpha), in (0, 1/2)
     # Modes along a new last axis of the same rank as L (the project forbids rank promotion).
     n = jnp.arange(1, terms + 1, dtype=jnp.float64).reshape((1,) * L.ndim + (terms,))
@@ -193,7 +199,7 @@ REFLECTION_WARN = 1e-2
 REFLECTION_LIMIT = 4.8008
 
 
-@lru_cache(maxsize=None)
+@cache
 def reflection_limit(tolerance: float = REFLECTION_WARN) -> float:
     """The separation below which ``first_reflection_error`` exceeds ``tolerance`` (~4.8 for 1 %),
     interpolated on a fine grid in one call (the error falls monotonically with L); cached."""
@@ -224,7 +230,10 @@ def warn_first_reflection(L, where: str) -> None:
     limit = REFLECTION_LIMIT
     if CONTACT < L < limit:
         error = first_reflection_error_near(L)
-        warnings.warn(f"{where}: L = {L:.6g} < {limit:.3g}: the first reflection's pair mobility is off the exact "
-                      f"two-sphere value (Stimson-Jeffery/Brenner) by {100 * error:.1f} % here, and more at the "
-                      "stroke's closest approach; Ubar inherits an error of that order.", FirstReflectionWarning,
-                      stacklevel=4)
+        warnings.warn(
+            f"{where}: L = {L:.6g} < {limit:.3g}: the first reflection's pair mobility is off the exact "
+            f"two-sphere value (Stimson-Jeffery/Brenner) by {100 * error:.1f} % here, and more at the "
+            "stroke's closest approach; Ubar inherits an error of that order.",
+            FirstReflectionWarning,
+            stacklevel=4,
+        )

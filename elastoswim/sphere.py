@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-from jaxtyping import Array, ArrayLike, Float
 import jax.numpy as jnp
+from jaxtyping import Array, ArrayLike, Float
 
 from ._validate import (
-    readable,
     as_real,
     check_order,
     eps_failure,
     finite_failure,
     guard,
     overflow_failure,
+    readable,
     variant_coefficients,
     warn_expansion,
 )
@@ -20,8 +20,9 @@ from .fields.shape import surface_radius
 
 
 @readable
-def sphere_velocity(f: Float[ArrayLike, "*batch"], eps: Float[ArrayLike, "*batch"], *, variant: str = "paper",
-                    order: int = 3) -> Float[Array, "*batch"]:
+def sphere_velocity(
+    f: Float[ArrayLike, "*batch"], eps: Float[ArrayLike, "*batch"], *, variant: str = "paper", order: int = 3
+) -> Float[Array, "*batch"]:
     """Translational velocity ``U = f [1 + U_2 f^2 eps^2] + O(eps^4)`` along e_z (units of U_ch).
 
     ``U^(1) = U^(3) = 0`` (paper section 2; parity), so orders 2 and 3 give the same value.
@@ -40,8 +41,9 @@ def sphere_velocity(f: Float[ArrayLike, "*batch"], eps: Float[ArrayLike, "*batch
 
 
 @readable
-def aspect_ratio(f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *, variant: str = "paper",
-                 order: int = 3) -> Float[Array, ""]:
+def aspect_ratio(
+    f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *, variant: str = "paper", order: int = 3
+) -> Float[Array, ""]:
     """Axial length over equatorial diameter of the truncated shape ``r_s`` (dimensionless).
 
     Expanded, it is ``1 - (93/152) f^2 eps^2`` ("paper") or ``1 - (111/152) f^2 eps^2``

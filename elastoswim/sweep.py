@@ -38,7 +38,9 @@ def _leaf(params: SwimmerParams, name: str):
         raise ValueError(f"sweep: grid axis: {error}") from None
 
 
-def grid_params(params: SwimmerParams, grid: Mapping[str, Sequence[float]]) -> tuple[SwimmerParams, tuple[int, ...]]:
+def grid_params(
+    params: SwimmerParams, grid: Mapping[str, Sequence[float]]
+) -> tuple[SwimmerParams, tuple[int, ...]]:
     """``params`` with every array leaf given a leading batch axis: the outer product of the ``grid``
     axes (``{"eps": [...], "L": [...], "forcing.nu": [...]}``, each 1-D, or (n, *leaf shape) for an
     array leaf such as ``"forcing.sin"``), flattened in C order. Returns the batch and the grid shape."""
@@ -52,14 +54,16 @@ def grid_params(params: SwimmerParams, grid: Mapping[str, Sequence[float]]) -> t
         require_float64(given, where=f"sweep grid axis {name!r}")
         axis = np.asarray(given, dtype=leaf.dtype)
         if axis.ndim != 1 + leaf.ndim or axis.shape[1:] != leaf.shape or axis.shape[0] == 0:
-            raise ValueError(f"sweep: grid axis {name!r} must have shape (n, *{leaf.shape}) with n >= 1, got {axis.shape}")
+            raise ValueError(
+                f"sweep: grid axis {name!r} must have shape (n, *{leaf.shape}) with n >= 1, got {axis.shape}"
+            )
         values[name] = axis
     shape = tuple(values[name].shape[0] for name in names)
     size = math.prod(shape)
     index = np.indices(shape).reshape(len(shape), size) if names else np.zeros((0, 1), int)
     # Built on the host with NumPy (one transfer per chunk later), not as many small device operations.
     batched = jax.tree.map(lambda x: np.broadcast_to(np.asarray(x), (size, *np.shape(x))), params)
-    for name, idx in zip(names, index):
+    for name, idx in zip(names, index, strict=True):
         batched = eqx.tree_at(lambda p, name=name: leaf_at(p, name), batched, values[name][idx])
     return batched, shape
 
@@ -69,12 +73,21 @@ def _compiled(fn: Callable, devices: tuple) -> Callable:
     """``jit(shard_map(vmap(fn)))`` over a 1-D mesh of ``devices``; cached so a sweep compiles once."""
     mesh = Mesh(np.array(devices), (AXIS,))
     spec = PartitionSpec(AXIS)
-    return eqx.filter_jit(jax.shard_map(jax.vmap(fn), mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False))
+    return eqx.filter_jit(
+        jax.shard_map(jax.vmap(fn), mesh=mesh, in_specs=spec, out_specs=spec, check_vma=False)
+    )
 
 
 @readable
-def sweep(fn: Callable[[SwimmerParams], object], params: SwimmerParams, grid: Mapping[str, Sequence[float]] | None = None,
-          *, chunk_size: int | None = None, progress: bool = False, devices: Sequence | None = None):
+def sweep(
+    fn: Callable[[SwimmerParams], object],
+    params: SwimmerParams,
+    grid: Mapping[str, Sequence[float]] | None = None,
+    *,
+    chunk_size: int | None = None,
+    progress: bool = False,
+    devices: Sequence | None = None,
+):
     """``fn`` (a pure function of one ``SwimmerParams`` returning arrays) over a parameter grid.
 
     params: the template; with ``grid=None`` it must already carry a leading batch axis on every leaf.
@@ -91,7 +104,9 @@ def sweep(fn: Callable[[SwimmerParams], object], params: SwimmerParams, grid: Ma
     else:
         lengths = {jnp.shape(x)[0] if jnp.ndim(x) else None for x in jax.tree.leaves(params)}
         if len(lengths) != 1 or None in lengths:
-            raise ValueError("sweep: without a grid, every array leaf of params needs the same leading batch axis")
+            raise ValueError(
+                "sweep: without a grid, every array leaf of params needs the same leading batch axis"
+            )
         shape = (lengths.pop(),)
     require_float64(*jax.tree.leaves(params), where="sweep")
     devices = tuple(jax.local_devices() if devices is None else devices)
@@ -105,13 +120,15 @@ def sweep(fn: Callable[[SwimmerParams], object], params: SwimmerParams, grid: Ma
         raise ValueError(f"sweep: chunk_size must be >= 1, got {chunk_size}")
     chunk = -(-min(chunk, size) // len(devices)) * len(devices)
     chunks = -(-size // chunk)
-    padded = jax.tree.map(lambda x: np.concatenate([x, np.repeat(x[-1:], chunks * chunk - size, axis=0)]),
-                          jax.tree.map(np.asarray, params))
+    padded = jax.tree.map(
+        lambda x: np.concatenate([x, np.repeat(x[-1:], chunks * chunk - size, axis=0)]),
+        jax.tree.map(np.asarray, params),
+    )
     mapped = _compiled(fn, devices)
     outputs = []
     with Progress(chunks, progress, label="sweep") as bar:  # an error ends the bar's line first
         for i in range(chunks):
-            piece = jax.tree.map(lambda x: x[i * chunk:(i + 1) * chunk], padded)
+            piece = jax.tree.map(lambda x, i=i: x[i * chunk : (i + 1) * chunk], padded)
             outputs.append(jax.block_until_ready(mapped(piece)))
             bar.update(i + 1)
     result = outputs[0] if chunks == 1 else jax.tree.map(lambda *xs: jnp.concatenate(xs), *outputs)

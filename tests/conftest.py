@@ -1,7 +1,6 @@
+import os
 import subprocess
 import sys
-
-import os
 
 import jax
 import numpy as np
@@ -31,7 +30,8 @@ def cli():
     """``cli(*args)``: run ``python -m elastoswim *args`` in a subprocess; the CompletedProcess."""
 
     def run(*args, timeout=600):
-        return subprocess.run([sys.executable, "-m", "elastoswim", *args], capture_output=True, text=True,
-                              timeout=timeout)
+        return subprocess.run(
+            [sys.executable, "-m", "elastoswim", *args], capture_output=True, text=True, timeout=timeout
+        )
 
     return run

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import elastoswim as es
-from elastoswim.axial import axial_field
 from elastoswim import SwimmerConfig
+from elastoswim.axial import axial_field
 from elastoswim.couplings import sphere_velocities, velocity_monomials
 
 
@@ -39,7 +39,7 @@ def test_far_field_keeps_the_slowest_power():
 
 def test_sphere_velocities_match_the_paper_recipe(rng):
     """U_A = f_A + F_A[v_B](x_A), U_B = U(f_B) + F_B[v_A](x_B), assembled from the 3-D autodiff operators."""
-    for f, L, eps in zip(rng.uniform(-1, 1, 3), rng.uniform(3, 20, 3), rng.uniform(0, 0.3, 3)):
+    for f, L, eps in zip(rng.uniform(-1, 1, 3), rng.uniform(3, 20, 3), rng.uniform(0, 0.3, 3), strict=True):
         f_a, f_b = f, -f
         x_a, x_b = jnp.zeros(3), jnp.array([0.0, 0.0, L])
         v_b = lambda x: es.fluid_velocity(x - x_b, f_b, eps)  # noqa: E731
@@ -54,7 +54,7 @@ def test_consistent_velocities_match_the_autodiff_operators(rng):
     """Variant "consistent" to O(eps^2) without the A-induced couplings: A in B's consistent field with
     Faxen's law, B in A's rigid field with the Faxen law of its own P2 shape (``faxen_deformed``)."""
     config = SwimmerConfig(variant="consistent", order=2, deformation=False, strain=False, sliding=False)
-    for f, L, eps in zip(rng.uniform(-1, 1, 3), rng.uniform(3, 20, 3), rng.uniform(0, 0.3, 3)):
+    for f, L, eps in zip(rng.uniform(-1, 1, 3), rng.uniform(3, 20, 3), rng.uniform(0, 0.3, 3), strict=True):
         f_a, f_b = f, -f
         x_a, x_b = jnp.zeros(3), jnp.array([0.0, 0.0, L])
         v_b = lambda x: es.fluid_velocity(x - x_b, f_b, eps, variant="consistent", order=2)  # noqa: E731

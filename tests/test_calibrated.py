@@ -36,11 +36,13 @@ def test_the_rigid_fit_finds_the_second_reflection_and_the_exact_pair():
     assert abs(fit_a[(0, 1, -5)]) < 0.1
     assert all(fit_b[key] == -c for key, c in fit_a.items() if key[0] == 0)  # A and B opposite: no swimming
     L = np.geomspace(L_MIN, 200.0, 50)
-    u_a, u_b = es.couplings.sphere_velocities(1.0, jnp.asarray(L), 0.0, CALIBRATED)
+    u_a, _u_b = es.couplings.sphere_velocities(1.0, jnp.asarray(L), 0.0, CALIBRATED)
     exact = np.asarray(rigid_pair.approach_mobility(L))
     assert np.max(np.abs(np.asarray(u_a) / exact - 1)) < 2e-5
     first_reflection, _ = es.couplings.sphere_velocities(1.0, jnp.asarray(L), 0.0, CONSISTENT)
-    assert np.max(np.abs(np.asarray(first_reflection) / exact - 1)) > 100 * np.max(np.abs(np.asarray(u_a) / exact - 1))
+    assert np.max(np.abs(np.asarray(first_reflection) / exact - 1)) > 100 * np.max(
+        np.abs(np.asarray(u_a) / exact - 1)
+    )
 
 
 def test_the_fit_finds_that_A_alone_does_not_depend_on_s():
@@ -76,11 +78,16 @@ def test_cross_validation_beats_the_consistent_model_inside_the_range():
     L, relative = calibrated.cross_validation(eps=(0.05, 0.1, 0.2))
     model = velocity_monomials(CONSISTENT)
     full, _ = TABLE.mean_velocity(np.array([0.05, 0.1, 0.2]))
-    consistent = calibrated.fixed_L_mean_velocity(model, np.array([0.05, 0.1, 0.2])[None, :], TABLE.L[:, None]) / full - 1
+    consistent = (
+        calibrated.fixed_L_mean_velocity(model, np.array([0.05, 0.1, 0.2])[None, :], TABLE.L[:, None]) / full
+        - 1
+    )
     interior = calibrated.interior(L)
     assert interior.sum() >= 3
     assert np.nanmax(np.abs(relative[interior])) < 3e-4
-    assert np.all(np.nanmax(np.abs(relative[interior]), axis=1) < np.nanmax(np.abs(consistent[interior]), axis=1))
+    assert np.all(
+        np.nanmax(np.abs(relative[interior]), axis=1) < np.nanmax(np.abs(consistent[interior]), axis=1)
+    )
 
 
 def test_fixed_L_mean_velocity_is_the_quadrature_method():
@@ -95,10 +102,13 @@ def test_far_away_calibrated_is_the_consistent_model():
     """Each fitted power of s^0..s^3 decays faster than the model's slowest term of that power, so far
     away the calibrated c1, c3 are the asymptotic ones (fitted slopes of the relative differences: c1 as
     1/L^5, c3 as 1/L); s^4 and s^5 (which the model has not) are the fit's own."""
+
     def parts(a, b):  # the midpoint and the half difference
         return merge(a, b, 0.5), merge(b, {key: -c for key, c in a.items()}, 0.5)
 
-    for fit, table in zip(parts(*calibrated.corrections()), parts(*velocity_monomials(CONSISTENT)), strict=True):
+    for fit, table in zip(
+        parts(*calibrated.corrections()), parts(*velocity_monomials(CONSISTENT)), strict=True
+    ):
         for j in range(4):
             slowest = max((m for n, _, m in table if n == j), default=None)
             if slowest is not None:  # (the rigid pair's midpoint is zero in both)
@@ -119,7 +129,9 @@ def test_every_method_agrees_and_the_mirror_swims_back(actuation):
     config = CALIBRATED.replace(actuation=actuation)
     p = params(0.1, 10.0, 100.0)
     values = {method: float(es.mean_velocity(p, method, config)) for method in es.METHODS}
-    np.testing.assert_allclose(values["closed"], values["quadrature"], rtol=1e-5 if actuation == "length" else 1e-12)
+    np.testing.assert_allclose(
+        values["closed"], values["quadrature"], rtol=1e-5 if actuation == "length" else 1e-12
+    )
     for method in ("stroke", "ode"):
         np.testing.assert_allclose(values[method], values["quadrature"], rtol=2e-2)
     image = es.SwimmerParams(0.1, 10.0, es.Sinusoid(100.0, -1.0))
@@ -151,11 +163,17 @@ def test_outside_the_calibrated_range_it_warns():
     with warnings.catch_warnings():  # inside the range: no warning but the drift of force actuation
         warnings.simplefilter("error", es.ModelWarning)
         es.mean_velocity(params(reach, 20.0), "quadrature", CALIBRATED.replace(actuation="length"))
-        es.mean_velocity(params(0.5 * calibrated.reach_at(L_MIN), L_MIN), "quadrature", CALIBRATED.replace(actuation="length"))
+        es.mean_velocity(
+            params(0.5 * calibrated.reach_at(L_MIN), L_MIN),
+            "quadrature",
+            CALIBRATED.replace(actuation="length"),
+        )
     assert calibrated.reach_at(0.99 * L_MIN) == 0.0
 
 
-@pytest.mark.parametrize("switch", [dict(order=2), dict(strain=False), dict(reflection=False), dict(far_field=True)])
+@pytest.mark.parametrize(
+    "switch", [dict(order=2), dict(strain=False), dict(reflection=False), dict(far_field=True)]
+)
 def test_calibrated_refuses_the_switches_it_was_not_fitted_with(switch):
     with pytest.raises(ValueError, match="calibrated"):
         es.SwimmerConfig(variant="calibrated", **switch)
@@ -163,7 +181,9 @@ def test_calibrated_refuses_the_switches_it_was_not_fitted_with(switch):
 
 def test_the_calibrated_tables_are_the_consistent_ones_plus_the_fit():
     fit = calibrated.corrections()
-    for table, model, correction in zip(velocity_monomials(CALIBRATED), velocity_monomials(CONSISTENT), fit, strict=True):
+    for table, model, correction in zip(
+        velocity_monomials(CALIBRATED), velocity_monomials(CONSISTENT), fit, strict=True
+    ):
         assert table == merge(model, correction)
 
 
@@ -180,4 +200,7 @@ def test_choose_method_recommends_calibrated_where_the_asymptotics_fail():
     assert choice.model_errors["calibration"] == calibrated.cross_validated_error() < 1e-3
     outside = es.SwimmerParams(0.1, L_MIN + 0.1, es.Sinusoid(5.0))  # the stroke 4/nu reaches below L_MIN
     with pytest.warns(es.ModelWarning, match="calibration"):
-        assert es.choose_method(outside, 1e-3, config.replace(variant="calibrated")).model_errors["calibration"] == np.inf
+        assert (
+            es.choose_method(outside, 1e-3, config.replace(variant="calibrated")).model_errors["calibration"]
+            == np.inf
+        )

@@ -12,9 +12,12 @@ import pytest
 import elastoswim as es
 from elastoswim.choose import candidate_changes, choose_method, reference_velocity
 
-GRID = [(variant, actuation, eps, L, nu)
-        for variant, actuation in (("paper", "force"), ("consistent", "force"), ("consistent", "length"))
-        for eps, L, nu in itertools.product((0.02, 0.2), (4.0, 40.0), (2.0, 10.0)) if L - 4 / nu > 2.3]
+GRID = [
+    (variant, actuation, eps, L, nu)
+    for variant, actuation in (("paper", "force"), ("consistent", "force"), ("consistent", "length"))
+    for eps, L, nu in itertools.product((0.02, 0.2), (4.0, 40.0), (2.0, 10.0))
+    if L - 4 / nu > 2.3
+]
 TOLS = (1e-1, 1e-3, 1e-6)
 # How far the bound on what method "stroke" leaves may overstate it with force actuation (choose.py).
 OVERSTATEMENT = 50.0
@@ -38,11 +41,13 @@ def test_choice_meets_tol_and_is_the_cheapest(variant, actuation, eps, L, nu):
         warnings.simplefilter("ignore", es.ExpansionWarning)
         reference = reference_velocity(params, config)
         choices = [choose_method(params, tol, config) for tol in TOLS]
-    for tol, choice in zip(TOLS, choices):
+    for tol, choice in zip(TOLS, choices, strict=True):
         error = actual_error(params, choice.method, choice.config, reference)
         assert error <= tol, (tol, choice.method, choice.config.order, error)
         assert error <= choice.estimate * (1 + 1e-9)  # the estimate bounds the actual error
-        np.testing.assert_allclose(choice.value, es.mean_velocity(params, choice.method, choice.config), rtol=1e-12)
+        np.testing.assert_allclose(
+            choice.value, es.mean_velocity(params, choice.method, choice.config), rtol=1e-12
+        )
         # every candidate tried before the chosen one (cheaper) was rejected rightly: it misses tol,
         # up to the stated overstatement of the "stroke" remainder bound with force actuation
         slack = OVERSTATEMENT if actuation == "force" else 1 + 1e-6
@@ -59,8 +64,14 @@ def test_tighter_tolerances_never_choose_cheaper_methods():
     ranks = []
     for tol in (0.5, 1e-1, 1e-2, 1e-3, 1e-5, 1e-7):
         choice = choose_method(params, tol)
-        ode_rank = (choice.config.step == "adaptive", -choice.config.rtol if choice.config.step == "adaptive"
-                    else choice.config.steps_per_cycle) if choice.method == "ode" else (False, 0)
+        ode_rank = (
+            (
+                choice.config.step == "adaptive",
+                -choice.config.rtol if choice.config.step == "adaptive" else choice.config.steps_per_cycle,
+            )
+            if choice.method == "ode"
+            else (False, 0)
+        )
         ranks.append((es.METHODS.index(choice.method), *ode_rank))
     assert ranks == sorted(ranks)
     assert ranks[0][0] == 0 and ranks[-1][0] == es.METHODS.index("ode")  # closed form at 50 %, ODE at 1e-7
@@ -103,7 +114,9 @@ def test_model_errors_name_what_the_estimate_leaves_out():
         choice = choose_method(near, 1e-3, config)
     # the full solution's table reaches L = 4: the model's measured error there (2.7e-3) comes with it
     assert 1e-3 < choice.model_errors["full order"] < 1e-2
-    np.testing.assert_allclose(choice.model_errors["first reflection"], float(ts.first_reflection_error(3.6)), rtol=1e-6)
+    np.testing.assert_allclose(
+        choice.model_errors["first reflection"], float(ts.first_reflection_error(3.6)), rtol=1e-6
+    )
     np.testing.assert_allclose(choice.model_errors["eps expansion"], 0.1**4, rtol=1e-12)
     with warnings.catch_warnings():
         warnings.simplefilter("error", es.ModelWarning)

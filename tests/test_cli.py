@@ -19,19 +19,25 @@ def test_ubar_json_and_gradients(cli):
 
 
 def test_ubar_auto_reports_the_chosen_method_and_meets_its_tolerance(cli):
-    result = cli("ubar", "--method", "auto", "--tol", "1e-2", "--variant", "consistent", "--L", "40", "--json")
+    result = cli(
+        "ubar", "--method", "auto", "--tol", "1e-2", "--variant", "consistent", "--L", "40", "--json"
+    )
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["method"] in ("closed", "quadrature", "stroke") and data["estimated_error"] <= 1e-2
-    from elastoswim.choose import reference_velocity
     import elastoswim as es
+    from elastoswim.choose import reference_velocity
 
-    reference = reference_velocity(es.SwimmerParams(0.1, 40.0, es.Sinusoid(10.0)), es.SwimmerConfig(variant="consistent"))
+    reference = reference_velocity(
+        es.SwimmerParams(0.1, 40.0, es.Sinusoid(10.0)), es.SwimmerConfig(variant="consistent")
+    )
     assert abs(data["ubar"] / reference - 1) <= 1e-2
 
 
 def test_sweep_json_equals_the_library(cli):
-    result = cli("sweep", "--eps", "0.05", "0.1", "--L", "10", "20", "40", "--nu", "10", "--method", "closed", "--json")
+    result = cli(
+        "sweep", "--eps", "0.05", "0.1", "--L", "10", "20", "40", "--nu", "10", "--method", "closed", "--json"
+    )
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     ubar = np.array(data["ubar"])
@@ -40,8 +46,11 @@ def test_sweep_json_equals_the_library(cli):
 
     for i, eps in enumerate(data["eps"]):
         for j, L in enumerate(data["L"]):
-            np.testing.assert_allclose(ubar[i, j, 0], es.mean_velocity(es.SwimmerParams(eps, L, es.Sinusoid(10.0)), "closed"),
-                                       rtol=1e-13)
+            np.testing.assert_allclose(
+                ubar[i, j, 0],
+                es.mean_velocity(es.SwimmerParams(eps, L, es.Sinusoid(10.0)), "closed"),
+                rtol=1e-13,
+            )
 
 
 def test_sweep_quick_draws_a_progress_bar_and_prints_a_table(cli):
@@ -71,19 +80,22 @@ def test_optimise_draws_a_progress_bar(cli):
     assert "100/100 steps" in result.stderr and "x the sinusoid" in result.stdout
 
 
-@pytest.mark.parametrize("args, reason", [
-    (("ubar", "--eps", "-0.1"), "eps must be finite and >= 0"),
-    (("ubar", "--method", "auto", "--tol", "-1"), "tol must be > 0"),
-    (("sweep", "--L", "1.5", "10"), "L must be finite and > 2"),
-    (("sweep", "--eps"), "expected at least one argument"),
-    (("optimise", "--harmonics", "0"), "--harmonics must be >= 1"),
-    (("optimise", "--f-max", "-1"), "f_max"),
-    (("optimise", "--L", "2.3"), "leaves no stroke above min_separation"),
-    (("ubar", "--L", "1.5"), "L must be finite and > 2"),
-    (("ubar", "--method", "magic"), "invalid choice"),
-    (("ubar", "--eps", "abc"), "invalid float value"),
-    (("nonsense",), "invalid choice"),
-])
+@pytest.mark.parametrize(
+    "args, reason",
+    [
+        (("ubar", "--eps", "-0.1"), "eps must be finite and >= 0"),
+        (("ubar", "--method", "auto", "--tol", "-1"), "tol must be > 0"),
+        (("sweep", "--L", "1.5", "10"), "L must be finite and > 2"),
+        (("sweep", "--eps"), "expected at least one argument"),
+        (("optimise", "--harmonics", "0"), "--harmonics must be >= 1"),
+        (("optimise", "--f-max", "-1"), "f_max"),
+        (("optimise", "--L", "2.3"), "leaves no stroke above min_separation"),
+        (("ubar", "--L", "1.5"), "L must be finite and > 2"),
+        (("ubar", "--method", "magic"), "invalid choice"),
+        (("ubar", "--eps", "abc"), "invalid float value"),
+        (("nonsense",), "invalid choice"),
+    ],
+)
 def test_bad_arguments_exit_2_with_a_reason(args, reason, cli):
     result = cli(*args)
     assert result.returncode == 2
@@ -106,8 +118,22 @@ def test_the_parser_offers_the_library_s_methods_and_variants():
 
 
 def test_ubar_calibrated(cli):
-    result = cli("ubar", "--eps", "0.1", "--L", "10", "--nu", "100", "--method", "quadrature", "--variant",
-                 "calibrated", "--actuation", "length", "--json")
+    result = cli(
+        "ubar",
+        "--eps",
+        "0.1",
+        "--L",
+        "10",
+        "--nu",
+        "100",
+        "--method",
+        "quadrature",
+        "--variant",
+        "calibrated",
+        "--actuation",
+        "length",
+        "--json",
+    )
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["variant"] == "calibrated" and data["ubar"] > 0

@@ -41,7 +41,9 @@ def test_each_order_of_c1_brings_the_model_closer_to_the_full_solution():
     residuals = []
     for part in FAR:
         c1 = part.coefficients[0]
-        sums = [laurent_sum({m: c for m, c in SWIM_C1.items() if m >= top}, part.L) for top in (-2, -4, -5, -6)]
+        sums = [
+            laurent_sum({m: c for m, c in SWIM_C1.items() if m >= top}, part.L) for top in (-2, -4, -5, -6)
+        ]
         residual = np.abs(c1 - np.array(sums))
         assert residual[3] < residual[2] < residual[1]
         assert residual[3] < residual[0]

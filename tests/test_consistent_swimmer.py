@@ -11,8 +11,8 @@ import elastoswim as es
 from elastoswim.axial import axial_of
 from elastoswim.constants import CONSISTENT as CONSISTENT_COEFFICIENTS
 from elastoswim.constants import SHAPE_MODES, STRAIN_RESPONSE3, STRAIN_TRANSLATION, SWIM_A3
-from elastoswim.cycle import closed_form_monomials
 from elastoswim.couplings import velocity_monomials
+from elastoswim.cycle import closed_form_monomials
 
 C = es.SwimmerConfig
 CONSISTENT = C(variant="consistent")
@@ -47,7 +47,11 @@ def test_the_papers_mechanism_cancels_and_the_strain_response_swims():
     frozen = sum(STRAIN_TRANSLATION[n] * a for n, a in CONSISTENT_COEFFICIENTS.shape[3].legendre().items())
     assert frozen != 0 and table_a[(3, 4, -2)] == -Fraction(3, 2) * frozen  # E_zz f_A = -(3/2) s f/L^2
     assert table_b[(3, 4, -2)] == Fraction(3, 2) * STRAIN_RESPONSE3
-    assert (table_a[(3, 4, -2)] + table_b[(3, 4, -2)]) / 2 == Fraction(3, 4) * (STRAIN_RESPONSE3 - frozen) == SWIM_A3
+    assert (
+        (table_a[(3, 4, -2)] + table_b[(3, 4, -2)]) / 2
+        == Fraction(3, 4) * (STRAIN_RESPONSE3 - frozen)
+        == SWIM_A3
+    )
     velocity, drift = closed_form_monomials(CONSISTENT)
     assert velocity == {(1, 2, -2): Fraction(3, 8), (2, 3, 0): Fraction(37, 760), (3, 4, -2): SWIM_A3}
     # d<L>/dt: 3/4 from B's deformation by A, 1 from the sliding surface's shift of L (times <f^2>), and the
@@ -60,7 +64,9 @@ def test_closed_form_is_three_sixteenths_and_the_cubic_term():
     """Sinusoid: <f^2> = 1/2, <f^4> = 3/8, <f^3> = 0."""
     for eps, L in [(0.05, 20.0), (0.01, 50.0)]:
         expected = 3 / 16 * eps / L**2 + 3 / 8 * float(SWIM_A3) * eps**3 / L**2
-        np.testing.assert_allclose(es.mean_velocity(params(eps, L), "closed", CONSISTENT), expected, rtol=1e-14)
+        np.testing.assert_allclose(
+            es.mean_velocity(params(eps, L), "closed", CONSISTENT), expected, rtol=1e-14
+        )
 
 
 def test_consistent_mean_velocity_scaling_in_eps_and_L():
@@ -79,6 +85,7 @@ def test_consistent_mean_velocity_scaling_in_eps_and_L():
 
 def test_force_actuation_drift_of_L():
     """d<L>/dt = (7/8) eps / Lbar^2 (docs/physics.md section 2.4): 3/8 from B's deformation by A, 1/2 from sliding."""
+
     def drift(eps, L, **switches):
         p = params(eps, L, 5.0)
         tr = es.simulate(p, CONSISTENT.replace(cycles=2, **switches))
@@ -100,7 +107,9 @@ def test_switches_remove_their_terms():
     the slope of the pair mobility (the shift's own 1/L^3 part enters at relative O(1/L^3))."""
     p = params()
     without = float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False)))
-    np.testing.assert_allclose(without, 3 / 8 * float(SWIM_A3) * 0.05**3 / 20.0**2, rtol=1e-14)  # the strain's eps^3
+    np.testing.assert_allclose(
+        without, 3 / 8 * float(SWIM_A3) * 0.05**3 / 20.0**2, rtol=1e-14
+    )  # the strain's eps^3
     # without the strain the paper's mechanism is left: B's own O(eps^3) stresslet at A, uncancelled
     paper_mechanism = velocity_monomials(CONSISTENT)[0][(3, 4, -2)] / 2
     bare = float(es.mean_velocity(p, "closed", CONSISTENT.replace(deformation=False, strain=False)))

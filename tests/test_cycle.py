@@ -40,9 +40,13 @@ def test_closed_form_general_forcing(rng):
     t = np.linspace(0, float(forcing.period), 4001)[:-1]
     f = np.asarray(forcing(jnp.asarray(t)))
     eps, L = 0.1, 10.0
-    expected = (31 / 760 + 31 / 152 / L**3) * eps**2 * np.mean(f**3) + float(STRESSLET3_PAPER) * np.mean(f**4) * eps**3 / L**2
+    expected = (31 / 760 + 31 / 152 / L**3) * eps**2 * np.mean(f**3) + float(STRESSLET3_PAPER) * np.mean(
+        f**4
+    ) * eps**3 / L**2
     assert abs(np.mean(f**3)) > 1e-3  # a forcing that exercises the <f^3> term
-    np.testing.assert_allclose(es.mean_velocity(params(eps, L, forcing=forcing), "closed"), expected, rtol=1e-12)
+    np.testing.assert_allclose(
+        es.mean_velocity(params(eps, L, forcing=forcing), "closed"), expected, rtol=1e-12
+    )
 
 
 @pytest.mark.parametrize("kind", ["sinusoid", "fourier"])
@@ -57,14 +61,20 @@ def test_closed_form_equals_far_field_quadrature(kind, rng):
 
 def test_full_quadrature_approaches_closed_form_as_inverse_L_squared():
     Ls = np.array([10.0, 20.0, 40.0, 80.0])
-    rel = [float(es.mean_velocity(params(L=L), "quadrature") / es.mean_velocity(params(L=L), "closed")) - 1 for L in Ls]
+    rel = [
+        float(es.mean_velocity(params(L=L), "quadrature") / es.mean_velocity(params(L=L), "closed")) - 1
+        for L in Ls
+    ]
     # docs/physics.md section 2.2: the full fields carry relative corrections O(1/L^2).
     assert abs(slope(Ls, rel) + 2) < 0.05
 
 
 def test_ode_approaches_quadrature_as_the_stroke_shrinks():
     nus = np.array([20.0, 40.0, 80.0, 160.0])
-    rel = [float(es.mean_velocity(params(nu=nu), "ode") / es.mean_velocity(params(nu=nu), "quadrature")) - 1 for nu in nus]
+    rel = [
+        float(es.mean_velocity(params(nu=nu), "ode") / es.mean_velocity(params(nu=nu), "quadrature")) - 1
+        for nu in nus
+    ]
     stroke = 2 / nus / 10.0
     # Finite stroke changes <f^4 / L(t)^2> at first order in (2/nu)/L.
     assert abs(slope(stroke, rel) - 1) < 0.05
@@ -75,7 +85,10 @@ def test_ode_converges_at_the_solvers_order():
     p = params()
     reference = es.mean_velocity(p, "ode", C(solver="dopri8", rtol=1e-13, atol=1e-16))
     steps = np.array([8, 16, 32])
-    errors = [float(es.mean_velocity(p, "ode", C(step="constant", steps_per_cycle=int(n))) - reference) for n in steps]
+    errors = [
+        float(es.mean_velocity(p, "ode", C(step="constant", steps_per_cycle=int(n))) - reference)
+        for n in steps
+    ]
     # Tsit5 is fifth order; the periodic forcing lets a little more show (slope about -6).
     assert -7.0 < slope(steps, errors) < -4.5
 
@@ -83,7 +96,10 @@ def test_ode_converges_at_the_solvers_order():
 def test_ode_converges_with_tolerance():
     p = params()
     reference = es.mean_velocity(p, "ode", C(solver="dopri8", rtol=1e-13, atol=1e-16))
-    errors = [abs(float(es.mean_velocity(p, "ode", C(rtol=rt, atol=rt / 100)) / reference) - 1) for rt in (1e-6, 1e-8, 1e-10)]
+    errors = [
+        abs(float(es.mean_velocity(p, "ode", C(rtol=rt, atol=rt / 100)) / reference) - 1)
+        for rt in (1e-6, 1e-8, 1e-10)
+    ]
     assert errors[0] > errors[1] > errors[2] and errors[2] < 1e-6
 
 
@@ -136,7 +152,9 @@ def test_paper_mean_velocity_is_even_in_f(method, rng):
     forcing = es.Fourier(forcing.nu, forcing.cos * odd, forcing.sin * odd)
     flipped = es.Fourier(forcing.nu, -forcing.cos, -forcing.sin)
     np.testing.assert_allclose(
-        es.mean_velocity(params(forcing=flipped), method), es.mean_velocity(params(forcing=forcing), method), rtol=1e-12
+        es.mean_velocity(params(forcing=flipped), method),
+        es.mean_velocity(params(forcing=forcing), method),
+        rtol=1e-12,
     )
 
 
@@ -147,7 +165,9 @@ def test_odd_part_in_f_is_the_self_drift(rng):
     f3 = float(es.cycle.forcing_moments(params(forcing=forcing), C())[3])
     expected = 2 * (31 / 760) * 0.01 * f3 * (1 + 5 / 10.0**3)
     for method, rtol in (("closed", 1e-10), ("quadrature", 1e-3)):  # full fields: + O(1/L^5) terms
-        odd = es.mean_velocity(params(forcing=forcing), method) - es.mean_velocity(params(forcing=flipped), method)
+        odd = es.mean_velocity(params(forcing=forcing), method) - es.mean_velocity(
+            params(forcing=flipped), method
+        )
         np.testing.assert_allclose(odd, expected, rtol=rtol)
 
 
@@ -189,9 +209,11 @@ def test_gradient_with_respect_to_fourier_coefficients(rng):
     _, grad = es.mean_velocity_grad(p, "quadrature", mode="reverse")
     h = 1e-5
     for k in range(3):
+
         def at(delta):
             f = es.Fourier(forcing.nu, forcing.cos, forcing.sin.at[k].add(delta))
             return float(es.mean_velocity(params(forcing=f), "quadrature"))
+
         np.testing.assert_allclose(grad.forcing.sin[k], (at(h) - at(-h)) / (2 * h), rtol=1e-6)
 
 
@@ -199,8 +221,10 @@ def test_gradient_with_respect_to_fourier_coefficients(rng):
 def test_vmap_equals_loop(method):
     eps = jnp.array([0.05, 0.1, 0.15])
     Ls = jnp.array([8.0, 10.0, 14.0])
-    batched = jax.vmap(lambda e, L: es.mean_velocity(es.SwimmerParams(e, L, es.Sinusoid(10.0)), method))(eps, Ls)
-    loop = [es.mean_velocity(params(float(e), float(L)), method) for e, L in zip(eps, Ls)]
+    batched = jax.vmap(lambda e, L: es.mean_velocity(es.SwimmerParams(e, L, es.Sinusoid(10.0)), method))(
+        eps, Ls
+    )
+    loop = [es.mean_velocity(params(float(e), float(L)), method) for e, L in zip(eps, Ls, strict=True)]
     np.testing.assert_allclose(batched, loop, rtol=1e-10)
 
 
@@ -212,7 +236,9 @@ def test_new_values_do_not_recompile():
     es.mean_velocity(params(0.12, 11.0, 12.0), "ode")
     es.mean_velocity(params(0.07, 9.0, 8.0), "ode")
     assert _rates_jit._cached._cache_size() == before
-    es.mean_velocity(params(0.07, 9.0, 8.0), "quadrature", C(quadrature_points=37))  # a new program: the count moves
+    es.mean_velocity(
+        params(0.07, 9.0, 8.0), "quadrature", C(quadrature_points=37)
+    )  # a new program: the count moves
     assert _rates_jit._cached._cache_size() == before + 1
 
 
@@ -255,10 +281,14 @@ def test_gradient_restricted_to_named_leaves():
         es.mean_velocity_grad(p, "ode", wrt=("mass",))
 
 
-@pytest.mark.parametrize("variant, actuation", [
-    ("paper", "force"), ("consistent", "force"),
-    pytest.param("consistent", "length", marks=pytest.mark.slow),  # 30 s of compile: make test-all
-])
+@pytest.mark.parametrize(
+    "variant, actuation",
+    [
+        ("paper", "force"),
+        ("consistent", "force"),
+        pytest.param("consistent", "length", marks=pytest.mark.slow),  # 30 s of compile: make test-all
+    ],
+)
 def test_sensitivity_equations_equal_forward_mode_through_the_solver(variant, actuation):
     """mean_velocity_grad's forward mode solves dS/dtau = J S + d rhs/dtheta beside the state; it must be
     the derivative diffrax.ForwardMode gives by differentiating the solver (the same steps)."""
@@ -266,9 +296,13 @@ def test_sensitivity_equations_equal_forward_mode_through_the_solver(variant, ac
 
     config = C(variant=variant, actuation=actuation)
     # (length actuation nests a Newton solve in every jvp: the four leaves of a sinusoid keep it quick)
-    forcing = es.Fourier(10.0, jnp.array([0.1, 0.0]), jnp.array([0.9, 0.2])) if actuation == "force" else es.Sinusoid(10.0)
+    forcing = (
+        es.Fourier(10.0, jnp.array([0.1, 0.0]), jnp.array([0.9, 0.2]))
+        if actuation == "force"
+        else es.Sinusoid(10.0)
+    )
     p = params(forcing=forcing)
-    value, grad = es.mean_velocity_grad(p, "ode", config)
+    _value, grad = es.mean_velocity_grad(p, "ode", config)
     through = jax.jacfwd(lambda q: _mean_velocity(q, "ode", config.replace(adjoint="forward")))(p)
-    for a, b in zip(jax.tree.leaves(grad), jax.tree.leaves(through)):
+    for a, b in zip(jax.tree.leaves(grad), jax.tree.leaves(through), strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-12 * float(jnp.max(jnp.abs(b))))

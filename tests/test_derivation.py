@@ -51,7 +51,10 @@ def test_mobility_of_a_p2_shape_from_the_spheroid_and_the_strained_stresslet():
     module = load("strain_coupling")
     beta = module.spheroid_beta()
     assert Fraction(str(beta)) == constants.MOBILITY_P2_SQUARED
-    assert tuple(Fraction(str(k)) for k in module.strained_shape_stresslet(2)) == (Fraction(-5, 4), constants.STRAINED_STRESSLET_P2)
+    assert tuple(Fraction(str(k)) for k in module.strained_shape_stresslet(2)) == (
+        Fraction(-5, 4),
+        constants.STRAINED_STRESSLET_P2,
+    )
 
 
 @pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="minutes of sympy: make derive")

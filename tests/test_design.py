@@ -27,8 +27,14 @@ def best_bounded(power, harmonics, odd=True, points=2048):
         f = S @ b
         return -np.mean(f**power), -power * (S.T @ f ** (power - 1)) / points
 
-    constraint = {"type": "ineq", "fun": lambda b: 1 - (S @ b) ** 2, "jac": lambda b: -2 * (S @ b)[:, None] * S}
-    return -minimize(negative, b0, jac=True, constraints=[constraint], method="SLSQP", options={"maxiter": 300}).fun
+    constraint = {
+        "type": "ineq",
+        "fun": lambda b: 1 - (S @ b) ** 2,
+        "jac": lambda b: -2 * (S @ b)[:, None] * S,
+    }
+    return -minimize(
+        negative, b0, jac=True, constraints=[constraint], method="SLSQP", options={"maxiter": 300}
+    ).fun
 
 
 @pytest.mark.parametrize("variant, power", [("paper", 4), ("consistent", 2)])
@@ -108,7 +114,9 @@ def test_second_run_does_not_recompile():
     p = es.SwimmerParams(0.1, 10.0, es.Fourier.from_sinusoid(10.0, 4))
     es.optimise_forcing(p, steps=20, odd_harmonics_only=True)
     before = _run._cached._cache_size()  # equinox's jit wraps one jax.jit: its cache counts compiles
-    es.optimise_forcing(es.SwimmerParams(0.07, 12.0, es.Fourier.from_sinusoid(8.0, 4)), steps=20, odd_harmonics_only=True)
+    es.optimise_forcing(
+        es.SwimmerParams(0.07, 12.0, es.Fourier.from_sinusoid(8.0, 4)), steps=20, odd_harmonics_only=True
+    )
     assert _run._cached._cache_size() == before
 
 
@@ -119,12 +127,15 @@ def test_bad_design_input():
         es.optimise_forcing(es.SwimmerParams(forcing=es.Fourier.from_sinusoid(1.0, 2)), "fastest")
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(f_max=-1.0), "f_max must be finite and > 0"),
-    (dict(f_max=float("nan")), "f_max must be finite and > 0"),
-    (dict(max_power=0.0), "max_power must be None or > 0"),
-    (dict(min_separation=1.5), "min_separation must be None or > 2"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(f_max=-1.0), "f_max must be finite and > 0"),
+        (dict(f_max=float("nan")), "f_max must be finite and > 0"),
+        (dict(max_power=0.0), "max_power must be None or > 0"),
+        (dict(min_separation=1.5), "min_separation must be None or > 2"),
+    ],
+)
 def test_bad_constraints_are_rejected(kwargs, message):
     with pytest.raises(ValueError, match=message):
         es.Constraints(**kwargs)

@@ -45,7 +45,7 @@ def test_report_embeds_every_figure_and_its_numbers_are_the_librarys(report):
 
     fresh = paper_table()
     assert [row["quantity"] for row in data["table"]] == [row["quantity"] for row in fresh]
-    for row, again in zip(data["table"], fresh):
+    for row, again in zip(data["table"], fresh, strict=True):
         assert row["quantity"] in text and row["verdict"] == again["verdict"]
         for key in ("paper", "consistent"):
             assert (row[key] is None) == (again[key] is None)
@@ -54,7 +54,10 @@ def test_report_embeds_every_figure_and_its_numbers_are_the_librarys(report):
     # the marks: every printed number is reproduced by variant "paper" and none by variant "consistent"
     printed = [row for row in data["table"] if row["printed"] is not None]
     assert all(row["reproduced"] for row in printed) and text.count("(reproduced) |") == len(printed)
-    assert not any(row["consistent"] is not None and abs(row["consistent"] / row["printed"] - 1) < 1e-3 for row in printed)
+    assert not any(
+        row["consistent"] is not None and abs(row["consistent"] / row["printed"] - 1) < 1e-3
+        for row in printed
+    )
 
 
 def test_the_reports_read_off_routes_are_independent_and_agree():
@@ -74,7 +77,11 @@ def test_a_script_of_experiments_draws_its_figure(tmp_path):
     import subprocess
     import sys
 
-    result = subprocess.run([sys.executable, str(EXPERIMENTS / "deformed_shape.py"), "--quick", "--out", str(tmp_path)],
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, str(EXPERIMENTS / "deformed_shape.py"), "--quick", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr[-2000:]
     assert (tmp_path / "deformed_shape.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -43,8 +43,18 @@ def test_constant_steps_converge_at_their_order():
     p = es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0))
     reference = float(es.mean_velocity(p, "ode", es.SwimmerConfig(solver="dopri8", rtol=1e-13, atol=1e-16)))
     steps = np.array([64, 128, 256])
-    errors = [abs(float(es.mean_velocity(p, "ode", es.SwimmerConfig(solver="heun", step="constant", steps_per_cycle=int(n))))
-                  / reference - 1) for n in steps]
+    errors = [
+        abs(
+            float(
+                es.mean_velocity(
+                    p, "ode", es.SwimmerConfig(solver="heun", step="constant", steps_per_cycle=int(n))
+                )
+            )
+            / reference
+            - 1
+        )
+        for n in steps
+    ]
     slope = np.polyfit(np.log(steps), np.log(errors), 1)[0]
     assert abs(slope + 2) < 0.2, slope  # Heun: second order
 

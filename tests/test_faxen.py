@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import elastoswim as es
-from elastoswim.axial import axial_field
 from elastoswim import constants as c
+from elastoswim.axial import axial_field
 
 X0 = jnp.array([0.3, -0.2, 4.0])
 
@@ -21,7 +21,9 @@ def test_uniform_and_linear_flows_are_returned_unchanged():
 
 def test_quadratic_flow_picks_up_the_laplacian():
     flow = lambda x: jnp.array([-x[0] * x[2], -x[1] * x[2], x[2] ** 2])  # noqa: E731  (Lap = 2 e_z)
-    np.testing.assert_allclose(es.faxen(flow, X0, 0.25), flow(X0) + 0.25 * jnp.array([0.0, 0.0, 2.0]), rtol=1e-15)
+    np.testing.assert_allclose(
+        es.faxen(flow, X0, 0.25), flow(X0) + 0.25 * jnp.array([0.0, 0.0, 2.0]), rtol=1e-15
+    )
     np.testing.assert_allclose(es.laplacian(flow, X0), jnp.array([0.0, 0.0, 2.0]), atol=1e-15)
 
 

@@ -4,11 +4,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from calculus import divergence, fitted_slope, gradient, random_points, sphere_point, vector_laplacian
 
 import elastoswim as es
 from elastoswim import constants as c
-
-from calculus import divergence, fitted_slope, gradient, random_points, sphere_point, vector_laplacian
 
 VARIANTS = ["paper", "consistent"]
 ORDERS = [0, 1, 2, 3]
@@ -26,6 +25,7 @@ def _p(n, variant, f=F):
 
 
 # --- the printed formulas, transcribed here as references (paper section 2) -----------------
+
 
 def _spherical(x):
     r = jnp.linalg.norm(x)

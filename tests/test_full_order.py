@@ -84,8 +84,9 @@ def test_model_error_interpolates_the_table_and_stays_silent_outside():
     comparison = compare()
     i = int(np.argmax(comparison.L))
     exact = abs(comparison.relative("consistent")[i, 1]) + comparison.error[i, 1] / abs(comparison.full[i, 1])
-    np.testing.assert_allclose(full_order.model_error("consistent", comparison.eps[1], comparison.L[i]), exact,
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        full_order.model_error("consistent", comparison.eps[1], comparison.L[i]), exact, rtol=1e-12
+    )
     assert full_order.model_error("consistent", 0.05, 1e3) is None  # beyond the table's separations
     assert full_order.model_error("consistent", 10.0, 10.0) is None  # beyond its loads
     assert full_order.model_error("paper", 0.05, 12.0) > 0.9

@@ -50,8 +50,11 @@ def finite_or_refused(call):
     return value
 
 
-points = st.tuples(anything, anything, anything) | st.tuples(moderate, moderate, moderate) | st.tuples(
-    st.integers(-5, 5), st.integers(-5, 5), st.integers(-5, 5))
+points = (
+    st.tuples(anything, anything, anything)
+    | st.tuples(moderate, moderate, moderate)
+    | st.tuples(st.integers(-5, 5), st.integers(-5, 5), st.integers(-5, 5))
+)
 
 
 @given(points, anything, anything, variants, orders)
@@ -83,11 +86,17 @@ def test_fluid_field_mirror_parity(x, f, eps, variant):
     np.testing.assert_allclose(image, v * mirror, rtol=1e-12, atol=1e-14)
 
 
-@given(st.tuples(moderate, moderate, st.floats(1.1, 50.0)), st.floats(-2.0, 2.0), st.floats(0.1, 5.0), variants)
+@given(
+    st.tuples(moderate, moderate, st.floats(1.1, 50.0)), st.floats(-2.0, 2.0), st.floats(0.1, 5.0), variants
+)
 def test_rigid_field_is_linear_in_the_force(x, f, scale, variant):
     x = jnp.asarray(x)
-    np.testing.assert_allclose(es.fluid_velocity(x, scale * f, 0.0, variant=variant),
-                               scale * es.fluid_velocity(x, f, 0.0, variant=variant), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(
+        es.fluid_velocity(x, scale * f, 0.0, variant=variant),
+        scale * es.fluid_velocity(x, f, 0.0, variant=variant),
+        rtol=1e-12,
+        atol=1e-15,
+    )
 
 
 @given(anything, anything, anything, variants, orders)
@@ -119,9 +128,11 @@ def test_faxen_laws_are_finite_or_refused(coeff, delta, f_b):
     """In a rigid sphere's flow at z = 4: Lap v_z = -3/z^3, d_zz v_z = 3/z^3 - 6/z^5 (exact axial forms)."""
     z = _X0[2]
     v, lap, dzz = 3 / (2 * z) - 1 / (2 * z**3), -3 / z**3, 3 / z**3 - 6 / z**5
-    for fn, x, expected in ((_FAXEN, coeff, lambda c: v + c * lap),
-                            (_DEFORMED, delta, lambda d: v + (1 - d) * lap / 6 + d * dzz / 2),
-                            (_PAPER, f_b, lambda f: v + (1 / 6 + 31 / 228 * 0.01 * f**2) * lap)):
+    for fn, x, expected in (
+        (_FAXEN, coeff, lambda c: v + c * lap),
+        (_DEFORMED, delta, lambda d: v + (1 - d) * lap / 6 + d * dzz / 2),
+        (_PAPER, f_b, lambda f: v + (1 / 6 + 31 / 228 * 0.01 * f**2) * lap),
+    ):
         value = finite_or_refused(lambda: fn(x))
         if value is not None:
             value = np.asarray(value).reshape(-1)[-1]
@@ -135,13 +146,16 @@ FAST = ("closed", "quadrature", "stroke")
 
 def forcings():
     sinusoid = st.builds(es.Sinusoid, st.floats(0.2, 60.0), st.floats(-1.5, 1.5))
-    fourier = st.builds(lambda nu, c, s: es.Fourier(nu, c, s), st.floats(0.2, 60.0),
-                        st.lists(st.floats(-0.8, 0.8), min_size=3, max_size=3),
-                        st.lists(st.floats(-0.8, 0.8), min_size=3, max_size=3))
+    fourier = st.builds(
+        lambda nu, c, s: es.Fourier(nu, c, s),
+        st.floats(0.2, 60.0),
+        st.lists(st.floats(-0.8, 0.8), min_size=3, max_size=3),
+        st.lists(st.floats(-0.8, 0.8), min_size=3, max_size=3),
+    )
     return sinusoid | fourier
 
 
-@given(anything, anything, anything, st.sampled_from(FAST + ("ode",)), st.sampled_from(CONFIGS))
+@given(anything, anything, anything, st.sampled_from((*FAST, "ode")), st.sampled_from(CONFIGS))
 def test_mean_velocity_is_finite_or_refused_anywhere(eps, L, nu, method, config):
     def call():
         return es.mean_rates(es.SwimmerParams(eps, L, es.Sinusoid(nu)), method, config)
@@ -154,18 +168,24 @@ def test_mean_velocity_is_finite_or_refused_anywhere(eps, L, nu, method, config)
 @given(small_eps, st.floats(2.5, 60.0), forcings(), st.sampled_from(FAST), st.sampled_from(CONFIGS))
 def test_mirror_image_of_any_swimmer(eps, L, forcing, method, config):
     p = es.SwimmerParams(eps, L, forcing)
-    flipped = (es.Sinusoid(forcing.nu, -forcing.amplitude) if isinstance(forcing, es.Sinusoid)
-               else es.Fourier(forcing.nu, -forcing.cos, -forcing.sin))
+    flipped = (
+        es.Sinusoid(forcing.nu, -forcing.amplitude)
+        if isinstance(forcing, es.Sinusoid)
+        else es.Fourier(forcing.nu, -forcing.cos, -forcing.sin)
+    )
     image = es.SwimmerParams(eps, L, flipped)
     rates = finite_or_refused(lambda: es.mean_rates(p, method, config))
     assume(rates is not None)  # contact: refused, nothing to compare
     mirrored = es.mean_rates(image, method, config.replace(orientation=-1))
     scale = 1e-12 * (1 + abs(float(rates.velocity))) * max(1.0, eps) ** 4
     assert abs(float(mirrored.velocity) + float(rates.velocity)) <= 1e-9 * abs(float(rates.velocity)) + scale
-    assert abs(float(mirrored.separation) - float(rates.separation)) <= 1e-9 * abs(float(rates.separation)) + scale
+    assert (
+        abs(float(mirrored.separation) - float(rates.separation))
+        <= 1e-9 * abs(float(rates.separation)) + scale
+    )
 
 
-@given(st.floats(2.5, 60.0), forcings(), st.sampled_from(FAST + ("ode",)), st.sampled_from(CONFIGS))
+@given(st.floats(2.5, 60.0), forcings(), st.sampled_from((*FAST, "ode")), st.sampled_from(CONFIGS))
 def test_rigid_spheres_do_not_swim(L, forcing, method, config):
     """eps = 0: identical rigid spheres; no method may report a velocity (the scallop theorem)."""
     rates = finite_or_refused(lambda: es.mean_rates(es.SwimmerParams(0.0, L, forcing), method, config))
@@ -173,7 +193,13 @@ def test_rigid_spheres_do_not_swim(L, forcing, method, config):
     assert abs(float(rates.velocity)) < 1e-15
 
 
-@given(st.floats(0.01, 0.2), st.floats(8.0, 60.0), st.floats(2.0, 40.0), st.sampled_from(FAST), st.sampled_from(CONFIGS))
+@given(
+    st.floats(0.01, 0.2),
+    st.floats(8.0, 60.0),
+    st.floats(2.0, 40.0),
+    st.sampled_from(FAST),
+    st.sampled_from(CONFIGS),
+)
 def test_gradients_match_finite_differences(eps, L, nu, method, config):
     assume(L - 4 / nu > 2.5)
 
@@ -185,22 +211,25 @@ def test_gradients_match_finite_differences(eps, L, nu, method, config):
         return (4 * float(d[1]) - float(d[0])) / 3
 
     for mode in ("forward", "reverse"):  # each compiled once per (method, config): no retrace per example
-        _, grad = es.mean_velocity_grad(es.SwimmerParams(eps, L, es.Sinusoid(nu)), method, config, mode=mode,
-                                        wrt=("eps", "L"))
+        _, grad = es.mean_velocity_grad(
+            es.SwimmerParams(eps, L, es.Sinusoid(nu)), method, config, mode=mode, wrt=("eps", "L")
+        )
     fd = (central(lambda e: fn(e, L), eps, 1e-2 * eps), central(lambda x: fn(eps, x), L, 1e-2 * L))
     # Ubar carries an absolute round-off ~1e-17 (its O(f) parts cancel): the difference quotient ~1e-17 / h.
-    for g, d, h in zip((grad["eps"], grad["L"]), fd, (1e-2 * eps, 1e-2 * L)):
+    for g, d, h in zip((grad["eps"], grad["L"]), fd, (1e-2 * eps, 1e-2 * L), strict=True):
         assert abs(float(g) - d) <= 1e-6 * abs(d) + 1e-16 / h
 
 
 @given(st.floats(0.01, 0.2), st.floats(10.0, 60.0), st.floats(10.0, 40.0), st.sampled_from(CONFIGS))
 def test_methods_agree_within_their_model_errors(eps, L, nu, config):
-    """"stroke" is the best cheap estimate of the ODE: within its second-order remainder; the fixed-L
+    """ "stroke" is the best cheap estimate of the ODE: within its second-order remainder; the fixed-L
     quadrature within the first order of stroke/L (the stroke ~ 2/nu), plus the eps^2 terms it drops."""
     p = es.SwimmerParams(eps, L, es.Sinusoid(nu))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        ode, stroke, quadrature = (float(es.mean_velocity(p, m, config)) for m in ("ode", "stroke", "quadrature"))
+        ode, stroke, quadrature = (
+            float(es.mean_velocity(p, m, config)) for m in ("ode", "stroke", "quadrature")
+        )
     d = 4 / nu / L  # the stroke relative to L
     assert abs(stroke - ode) <= (d**2 + 1e-3 * eps) * abs(ode) + 1e-15
     # the fixed-L quadrature drops the stroke at first order, and with it the sliding surface's rate term

@@ -136,10 +136,20 @@ def test_cycle_mean_and_odd_fit():
         mean_velocity(eps, L, points=3)
 
 
-@pytest.mark.parametrize("bad", [
-    {"L": 2.0}, {"L": 1.5}, {"L": math.nan}, {"L": math.inf},
-    {"eps": -0.1}, {"eps": math.nan}, {"f": math.inf}, {"f": math.nan}, {"f": "one"},
-])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"L": 2.0},
+        {"L": 1.5},
+        {"L": math.nan},
+        {"L": math.inf},
+        {"eps": -0.1},
+        {"eps": math.nan},
+        {"f": math.inf},
+        {"f": math.nan},
+        {"f": "one"},
+    ],
+)
 def test_bad_input_raises(bad):
     arguments = {"eps": 0.1, "L": 4.0, "f": 1.0} | bad
     with pytest.raises(ValueError):
@@ -158,14 +168,15 @@ def test_unconverged_fixed_point_raises_with_its_residual():
 def test_newton_tangent_is_the_derivative_of_the_residual(rng):
     model = PairModel(None, resolution=0.4, r_out=50.0)
     solid = model.solid
-    x = np.concatenate([1e-2 * rng.standard_normal(solid.n_u), 1 + 1e-2 * rng.standard_normal(solid.n_q),
-                        [0.3]])
+    x = np.concatenate(
+        [1e-2 * rng.standard_normal(solid.n_u), 1 + 1e-2 * rng.standard_normal(solid.n_q), [0.3]]
+    )
     direction = np.zeros_like(x)
     direction[solid.free] = rng.standard_normal(solid.free.size)
     load = np.zeros(solid.n_u)
 
     def residual(y):
-        return solid._residual_and_tangent(y[:solid.n_u], y[solid.n_u:-1], y[-1], load)
+        return solid._residual_and_tangent(y[: solid.n_u], y[solid.n_u : -1], y[-1], load)
 
     _, tangent = residual(x)
     h = 1e-6

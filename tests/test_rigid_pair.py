@@ -33,7 +33,8 @@ DRAGS = [ts.equal_velocity_drag, ts.approach_drag]
 # One long truncation for every near-contact check (one compilation): ~40/alpha terms suffice down to
 # h = L - 2 = 1e-4 (alpha = 0.01).
 LONG = 5000
-PUBLIC = DRAGS + [
+PUBLIC = [
+    *DRAGS,
     ts.approach_mobility,
     ts.equal_velocity_mobility,
     ts.first_reflection_approach,
@@ -97,10 +98,16 @@ def test_against_the_printed_series_in_extended_precision(L):
     equal = approach = mp.mpf(0)
     for n in range(1, terms + 1):
         m, c = 2 * n + 1, mp.mpf(n * (n + 1)) / ((2 * n - 1) * (2 * n + 3))
-        equal += c * (1 - (4 * mp.sinh(m * alpha / 2) ** 2 - m**2 * s**2)
-                      / (2 * mp.sinh(m * alpha) + m * mp.sinh(2 * alpha)))
-        approach += c * ((4 * mp.cosh(m * alpha / 2) ** 2 + m**2 * s**2)
-                         / (2 * mp.sinh(m * alpha) - m * mp.sinh(2 * alpha)) - 1)
+        equal += c * (
+            1
+            - (4 * mp.sinh(m * alpha / 2) ** 2 - m**2 * s**2)
+            / (2 * mp.sinh(m * alpha) + m * mp.sinh(2 * alpha))
+        )
+        approach += c * (
+            (4 * mp.cosh(m * alpha / 2) ** 2 + m**2 * s**2)
+            / (2 * mp.sinh(m * alpha) - m * mp.sinh(2 * alpha))
+            - 1
+        )
     np.testing.assert_allclose(ts.equal_velocity_drag(L, LONG), float(4 * s / 3 * equal), rtol=2e-15)
     np.testing.assert_allclose(ts.approach_drag(L, LONG), float(4 * s / 3 * approach), rtol=2e-15)
 
@@ -184,7 +191,7 @@ def test_jit_vmap_and_grad_agree():
     # All seven functions in one program: one compilation instead of seven (the file stays fast).
     compiled = jax.jit(lambda L: [(fn(L), *jax.vmap(jax.value_and_grad(fn))(L)) for fn in PUBLIC])
     step = 1e-4 * (np.asarray(L) - 2)  # relative to the gap: the drag varies on that scale near contact
-    for fn, (jitted, mapped, grad) in zip(PUBLIC, compiled(L)):
+    for fn, (jitted, mapped, grad) in zip(PUBLIC, compiled(L), strict=True):
         eager = np.asarray(fn(L))
         # first_reflection_error is a small difference (~1e-7 at L = 80): its noise is absolute, ~1e-16.
         np.testing.assert_allclose(jitted, eager, rtol=1e-14, atol=1e-15, err_msg=fn.__name__)
@@ -247,7 +254,9 @@ def test_stored_reflection_limit_and_the_swimmers_warning():
     limit = ts.reflection_limit(ts.REFLECTION_WARN)
     assert limit == pytest.approx(ts.REFLECTION_LIMIT, abs=1e-4)
     assert float(ts.first_reflection_error(limit)) == pytest.approx(ts.REFLECTION_WARN, rel=1e-4)
-    with pytest.warns(es.FirstReflectionWarning, match=r"first reflection's pair mobility is off .* by 2\.3 %"):
+    with pytest.warns(
+        es.FirstReflectionWarning, match=r"first reflection's pair mobility is off .* by 2\.3 %"
+    ):
         es.mean_velocity(es.SwimmerParams(0.1, 4.0, es.Sinusoid(10.0)), "closed")
     import warnings
 
@@ -261,5 +270,7 @@ def test_the_warning_works_next_to_contact():
     import elastoswim as es
     from elastoswim.rigid_pair import warn_first_reflection
 
-    with pytest.warns(es.FirstReflectionWarning, match=r"L = 2\.0005 < 4\.8: .* off the exact two-sphere value"):
+    with pytest.warns(
+        es.FirstReflectionWarning, match=r"L = 2\.0005 < 4\.8: .* off the exact two-sphere value"
+    ):
         warn_first_reflection(2.0005, "here")

@@ -4,12 +4,11 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from calculus import fitted_slope, on_points, sphere_point, spherical_basis, taylor
 
 import elastoswim as es
 from elastoswim import constants as c
 from elastoswim._poly import evaluate_in_c
-
-from calculus import fitted_slope, on_points, spherical_basis, sphere_point, taylor
 
 F = 0.7
 THETAS = jnp.linspace(0.15, np.pi - 0.15, 9)
@@ -53,7 +52,11 @@ def _radius_error(theta_material, eps, shape3):
     x = X + es.solid_displacement(X, F, eps)
     rho = jnp.sqrt(x[0] ** 2 + x[1] ** 2)
     theta = jnp.arctan2(rho, x[2])
-    model = 1 + eps**2 * es.surface_shape_term(theta, F, 2) + eps**3 * F**3 * evaluate_in_c(shape3, jnp.cos(theta))
+    model = (
+        1
+        + eps**2 * es.surface_shape_term(theta, F, 2)
+        + eps**3 * F**3 * evaluate_in_c(shape3, jnp.cos(theta))
+    )
     return jnp.linalg.norm(x) - model
 
 

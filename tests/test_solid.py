@@ -5,11 +5,19 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from calculus import (
+    cofactor,
+    gradient_tensor,
+    on_points,
+    random_points,
+    sphere_point,
+    spherical_basis,
+    taylor,
+    tensor_divergence,
+)
 
 import elastoswim as es
 from elastoswim import constants as c
-
-from calculus import cofactor, gradient_tensor, on_points, random_points, spherical_basis, sphere_point, taylor, tensor_divergence
 
 F = 0.7
 # Polynomial fields of O(1) size differentiated twice (and in eps up to three times): round-off ~1e-13.
@@ -64,7 +72,9 @@ def test_paper_momentum_balance_holds_at_each_order(material_points, n):
 @pytest.mark.parametrize("n", [1, 2, 3])
 def test_incompressible_to_third_order(material_points, n):
     """``det F = 1 + O(eps^4)``: the paper's incompressibility conditions at orders 1-3."""
-    coefficient = on_points(lambda X: taylor(lambda e: jnp.linalg.det(deformation_gradient(X, e)), n)(), material_points)
+    coefficient = on_points(
+        lambda X: taylor(lambda e: jnp.linalg.det(deformation_gradient(X, e)), n)(), material_points
+    )
     assert np.max(np.abs(coefficient)) < TOL
 
 
@@ -122,7 +132,7 @@ def test_paper_interface_conditions_order_three():
         x = sphere_point(theta)
         s2 = es.surface_shape_term(theta, F, 2)
         ds2 = jax.grad(lambda t: es.surface_shape_term(t, F, 2))(theta)
-        rr, rt, tt = _components(lower, x)
+        _rr, rt, tt = _components(lower, x)
         d_rr, d_rt = _radial_derivative(lower, x)
         top = _components(upper, x)
         return jnp.array([top[0] + s2 * d_rr - ds2 * rt, top[1] + s2 * d_rt - ds2 * tt])
@@ -164,7 +174,9 @@ def consistent_fluid_stress(x, eps):
 @pytest.mark.parametrize("n", [1, 2, 3])
 def test_consistent_piola_balance_holds_at_each_order(material_points, n):
     residual = on_points(
-        lambda X: taylor(lambda e: tensor_divergence(lambda Y: consistent_piola(Y, e), X) + body_force(e), n)(),
+        lambda X: taylor(
+            lambda e: tensor_divergence(lambda Y: consistent_piola(Y, e), X) + body_force(e), n
+        )(),
         material_points,
     )
     assert np.max(np.abs(residual)) < TOL
@@ -172,7 +184,10 @@ def test_consistent_piola_balance_holds_at_each_order(material_points, n):
 
 @pytest.mark.parametrize("n", [1, 2, 3])
 def test_consistent_incompressible(material_points, n):
-    det = on_points(lambda X: taylor(lambda e: jnp.linalg.det(consistent_deformation_gradient(X, e)), n)(), material_points)
+    det = on_points(
+        lambda X: taylor(lambda e: jnp.linalg.det(consistent_deformation_gradient(X, e)), n)(),
+        material_points,
+    )
     assert np.max(np.abs(det)) < TOL
 
 
@@ -203,7 +218,10 @@ def test_consistent_no_slip_at_the_material_surface(n):
 
         def residual(e):
             x = N + es.solid_displacement(N, F, e, variant="consistent")
-            return es.fluid_velocity(x, F, e, variant="consistent") - es.sphere_velocity(F, e, variant="consistent") * E_Z
+            return (
+                es.fluid_velocity(x, F, e, variant="consistent")
+                - es.sphere_velocity(F, e, variant="consistent") * E_Z
+            )
 
         return taylor(residual, n)()
 
@@ -236,8 +254,8 @@ def test_consistent_centroid_gauge():
     r, w_r = (nodes + 1) / 2, weights / 2
     for n in (1, 2, 3):
         total = 0.0
-        for ri, wi in zip(r, w_r):
-            for ci, wc in zip(nodes, weights):
+        for ri, wi in zip(r, w_r, strict=True):
+            for ci, wc in zip(nodes, weights, strict=True):
                 X = jnp.array([ri * np.sqrt(1 - ci**2), 0.0, ri * ci])
                 total += wi * wc * ri**2 * float(es.solid_displacement_term(X, F, n, variant="consistent")[2])
         assert abs(total) < 1e-14

@@ -21,7 +21,9 @@ def test_velocity_follows_the_drag_of_the_shape(variant):
     coefficient, read off by Richardson extrapolation of ``sphere_velocity``, is a fifth of the P2 shape
     coefficient projected from ``surface_radius``, two independent routes through the library."""
     for f in (0.3, 1.0, -0.8):
-        coefficient = [(float(es.sphere_velocity(f, e, variant=variant)) / f - 1) / (e * f) ** 2 for e in (0.02, 0.01)]
+        coefficient = [
+            (float(es.sphere_velocity(f, e, variant=variant)) / f - 1) / (e * f) ** 2 for e in (0.02, 0.01)
+        ]
         u2 = (4 * coefficient[1] - coefficient[0]) / 3
         delta = p2_coefficient(variant, f, 0.01) / (0.01 * f) ** 2
         np.testing.assert_allclose(u2, delta / 5, rtol=1e-9)

@@ -60,8 +60,9 @@ def test_ode_sweep_over_three_axes_equals_the_pointwise_solves():
 @pytest.mark.parametrize("chunk_size", [1, 4, 5, 100])
 def test_chunks_do_not_change_the_result(chunk_size):
     grid = {"L": np.linspace(5.0, 50.0, 10)}
-    np.testing.assert_allclose(es.sweep(closed, BASE, grid, chunk_size=chunk_size), es.sweep(closed, BASE, grid),
-                               rtol=1e-15)
+    np.testing.assert_allclose(
+        es.sweep(closed, BASE, grid, chunk_size=chunk_size), es.sweep(closed, BASE, grid), rtol=1e-15
+    )
 
 
 def test_sweep_of_fourier_coefficients_and_of_a_pytree_output():
@@ -73,7 +74,7 @@ def test_sweep_of_fourier_coefficients_and_of_a_pytree_output():
 
     value, slope = es.sweep(value_and_slope, es.SwimmerParams(0.1, 20.0, forcing), {"forcing.sin": sines})
     assert value.shape == slope.shape == (3,)
-    for row, v in zip(sines, value):
+    for row, v in zip(sines, value, strict=True):
         point = es.SwimmerParams(0.1, 20.0, es.Fourier(10.0, jnp.zeros(2), jnp.asarray(row)))
         np.testing.assert_allclose(v, closed(point), rtol=1e-13)
     # Ubar = a eps <f^2>/L^2 + b eps^2 <f^3> with <f^3> = 0 here: dUbar/dL = -2 Ubar / L exactly
@@ -81,10 +82,18 @@ def test_sweep_of_fourier_coefficients_and_of_a_pytree_output():
 
 
 def test_an_already_batched_params_needs_no_grid():
-    batch = es.SwimmerParams(jnp.array([0.1, 0.2]), jnp.array([10.0, 12.0]), es.Sinusoid(jnp.array([10.0, 10.0]), jnp.ones(2)))
+    batch = es.SwimmerParams(
+        jnp.array([0.1, 0.2]), jnp.array([10.0, 12.0]), es.Sinusoid(jnp.array([10.0, 10.0]), jnp.ones(2))
+    )
     out = es.sweep(closed, batch)
-    np.testing.assert_allclose(out, [closed(es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))),
-                                     closed(es.SwimmerParams(0.2, 12.0, es.Sinusoid(10.0)))], rtol=1e-13)
+    np.testing.assert_allclose(
+        out,
+        [
+            closed(es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))),
+            closed(es.SwimmerParams(0.2, 12.0, es.Sinusoid(10.0))),
+        ],
+        rtol=1e-13,
+    )
 
 
 def test_progress_bar_counts_the_chunks(capsys):
@@ -93,12 +102,15 @@ def test_progress_bar_counts_the_chunks(capsys):
     assert "1/3 chunks" in err and "3/3 chunks" in err and err.endswith("\n")
 
 
-@pytest.mark.parametrize("grid, message", [
-    ({"mass": [1.0]}, "'mass' is not an array leaf"),
-    ({"forcing": [1.0]}, "'forcing' is not an array leaf"),
-    ({"eps": [[0.1, 0.2]]}, "must have shape (n, *())"),
-    ({"eps": []}, "must have shape (n, *())"),
-])
+@pytest.mark.parametrize(
+    "grid, message",
+    [
+        ({"mass": [1.0]}, "'mass' is not an array leaf"),
+        ({"forcing": [1.0]}, "'forcing' is not an array leaf"),
+        ({"eps": [[0.1, 0.2]]}, "must have shape (n, *())"),
+        ({"eps": []}, "must have shape (n, *())"),
+    ],
+)
 def test_bad_grids_are_rejected(grid, message):
     with pytest.raises(ValueError) as error:
         es.sweep(closed, BASE, grid)
@@ -140,9 +152,15 @@ SHARDED = textwrap.dedent("""
 
 
 def test_sharded_over_four_devices_equals_unsharded():
-    env = {**os.environ, "JAX_ENABLE_X64": "1", "XLA_FLAGS": "--xla_force_host_platform_device_count=4",
-           "JAX_PLATFORMS": "cpu"}
-    result = subprocess.run([sys.executable, "-c", SHARDED], capture_output=True, text=True, env=env, timeout=600)
+    env = {
+        **os.environ,
+        "JAX_ENABLE_X64": "1",
+        "XLA_FLAGS": "--xla_force_host_platform_device_count=4",
+        "JAX_PLATFORMS": "cpu",
+    }
+    result = subprocess.run(
+        [sys.executable, "-c", SHARDED], capture_output=True, text=True, env=env, timeout=600
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     import json
 

@@ -42,11 +42,20 @@ def test_rigid_stroke_integrates_exactly():
 def test_fourier_and_periodic_forcing_agree():
     nu = 8.0
     fourier = es.Fourier(nu, jnp.array([0.2, 0.0, 0.1]), jnp.array([0.7, 0.0, -0.3]))
-    periodic = es.Periodic(lambda t: 0.2 * jnp.cos(nu * t) + 0.1 * jnp.cos(3 * nu * t) + 0.7 * jnp.sin(nu * t)
-                           - 0.3 * jnp.sin(3 * nu * t), nu)
+    periodic = es.Periodic(
+        lambda t: (
+            0.2 * jnp.cos(nu * t)
+            + 0.1 * jnp.cos(3 * nu * t)
+            + 0.7 * jnp.sin(nu * t)
+            - 0.3 * jnp.sin(3 * nu * t)
+        ),
+        nu,
+    )
     t = jnp.linspace(0.0, 2.0, 7)
     np.testing.assert_allclose(fourier(t), jax.vmap(periodic)(t), atol=1e-15)
-    np.testing.assert_allclose(jax.vmap(fourier.integral)(t), jax.vmap(periodic.integral)(t), atol=1e-13)  # Gauss-Legendre
+    np.testing.assert_allclose(
+        jax.vmap(fourier.integral)(t), jax.vmap(periodic.integral)(t), atol=1e-13
+    )  # Gauss-Legendre
     for method in es.METHODS:
         a = es.mean_velocity(es.SwimmerParams(0.1, 10.0, fourier), method)
         b = es.mean_velocity(es.SwimmerParams(0.1, 10.0, periodic), method)
@@ -82,20 +91,32 @@ def test_errors_are_raised_inside_jit():
 
 
 def test_non_finite_and_non_periodic_forcing_raise():
-    with pytest.raises(es.ModelError, match="Fourier.sin must be finite"):
-        es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Fourier(10.0, jnp.zeros(2), jnp.array([1.0, jnp.nan]))), "closed")
+    with pytest.raises(es.ModelError, match=r"Fourier\.sin must be finite"):
+        es.mean_velocity(
+            es.SwimmerParams(0.1, 10.0, es.Fourier(10.0, jnp.zeros(2), jnp.array([1.0, jnp.nan]))), "closed"
+        )
     with pytest.raises(es.ModelError, match="not periodic"):
-        es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.sin(10.0 * t) + 0.01 * t, 10.0)), "ode")
+        es.mean_velocity(
+            es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.sin(10.0 * t) + 0.01 * t, 10.0)), "ode"
+        )
     with pytest.raises(es.ModelError, match="zero mean"):
-        es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.sin(10.0 * t) + 0.1, 10.0)), "ode")
-    with pytest.raises(es.ModelError, match="forcing f\(t\) must be finite"):
-        es.mean_velocity(es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.log(jnp.sin(10.0 * t)), 10.0)), "ode")
+        es.mean_velocity(
+            es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.sin(10.0 * t) + 0.1, 10.0)), "ode"
+        )
+    with pytest.raises(es.ModelError, match=r"forcing f\(t\) must be finite"):
+        es.mean_velocity(
+            es.SwimmerParams(0.1, 10.0, es.Periodic(lambda t: jnp.log(jnp.sin(10.0 * t)), 10.0)), "ode"
+        )
 
 
 def test_bad_configuration_raises():
     for bad, message in [
-        (dict(order=4), "order"), (dict(orientation=0), "orientation"), (dict(solver="euler9"), "solver"),
-        (dict(variant="nope"), "unknown variant"), (dict(cycles=0), "cycles"), (dict(step="sometimes"), "step"),
+        (dict(order=4), "order"),
+        (dict(orientation=0), "orientation"),
+        (dict(solver="euler9"), "solver"),
+        (dict(variant="nope"), "unknown variant"),
+        (dict(cycles=0), "cycles"),
+        (dict(step="sometimes"), "step"),
     ]:
         with pytest.raises(ValueError, match=message):
             C(**bad)
@@ -114,7 +135,9 @@ def test_float32_is_refused_with_instructions():
         "try:\n    es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))\n"
         "except es.Float64Required as e:\n    print('REFUSED', e)\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env={"JAX_ENABLE_X64": "0", "PATH": ""})
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env={"JAX_ENABLE_X64": "0", "PATH": ""}
+    )
     assert "REFUSED" in out.stdout and "jax_enable_x64" in out.stdout, out.stderr
     with pytest.raises(es.Float64Required, match="jax_enable_x64"):
         es.SwimmerParams(jnp.float32(0.1), 10.0)
@@ -124,8 +147,15 @@ def test_periodic_integral_and_length_actuation_over_many_periods():
     """Periodic.integral reduces t to one period (f has zero mean), so it stays exact over long runs."""
     nu = 8.0
     fourier = es.Fourier(nu, jnp.array([0.2, 0.0, 0.1]), jnp.array([0.7, 0.0, -0.3]))
-    periodic = es.Periodic(lambda t: 0.2 * jnp.cos(nu * t) + 0.1 * jnp.cos(3 * nu * t) + 0.7 * jnp.sin(nu * t)
-                           - 0.3 * jnp.sin(3 * nu * t), nu)
+    periodic = es.Periodic(
+        lambda t: (
+            0.2 * jnp.cos(nu * t)
+            + 0.1 * jnp.cos(3 * nu * t)
+            + 0.7 * jnp.sin(nu * t)
+            - 0.3 * jnp.sin(3 * nu * t)
+        ),
+        nu,
+    )
     t = jnp.array([0.3, 16.3, 31.9]) * fourier.period
     np.testing.assert_allclose(jax.vmap(periodic.integral)(t), jax.vmap(fourier.integral)(t), atol=1e-13)
     config = C(actuation="length", cycles=16)

@@ -9,14 +9,12 @@ the sign in ``p^(2)`` and the power ``r^-3`` in ``p^(3)``), which the tests chec
 
 from __future__ import annotations
 
-from jaxtyping import Array, ArrayLike, Float
-from functools import lru_cache
+from functools import cache
 
-import jax.numpy as jnp
+from jaxtyping import Array, ArrayLike, Float
 
 from .. import _poly
 from .._validate import (
-    readable,
     as_real,
     check_order,
     eps_failure,
@@ -24,12 +22,13 @@ from .._validate import (
     guard,
     overflow_failure,
     point_failures,
+    readable,
     variant_coefficients,
 )
 from ..constants import RIGID_P, RIGID_VR, RIGID_VTH, SHAPE_MODES, Poly
 
 
-@lru_cache(maxsize=None)
+@cache
 def order_polys(variant: str, n: int) -> tuple[Poly, Poly, Poly]:
     """Exact ``(v_r, v_theta/sin, p)`` of order n per ``f^(n+1)``."""
     if n == 0:
@@ -46,13 +45,13 @@ def order_polys(variant: str, n: int) -> tuple[Poly, Poly, Poly]:
     return vr, vth, p
 
 
-@lru_cache(maxsize=None)
+@cache
 def _velocity_terms(variant: str, n: int):
     vr, vth, _ = order_polys(variant, n)
     return _poly.vector_terms(vr, vth)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pressure_terms(variant: str, n: int):
     return _poly.scalar_terms(order_polys(variant, n)[2])
 
@@ -65,8 +64,9 @@ def _prepare(x, f, where):
 
 
 @readable
-def fluid_velocity_term(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
-                        variant: str = "paper") -> Float[Array, "*points 3"]:
+def fluid_velocity_term(
+    x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *, variant: str = "paper"
+) -> Float[Array, "*points 3"]:
     """Order-n coefficient ``v^(n)`` of the fluid velocity (units of U_ch).
 
     x: points, shape (..., 3), |x| >= 1 (sphere radius R0 = 1). f: force density (scalar).
@@ -80,8 +80,9 @@ def fluid_velocity_term(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""
 
 
 @readable
-def fluid_pressure_term(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
-                        variant: str = "paper") -> Float[Array, "*points"]:
+def fluid_pressure_term(
+    x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *, variant: str = "paper"
+) -> Float[Array, "*points"]:
     """Order-n coefficient ``p_f^(n)`` of the fluid pressure (units of eta_f U_ch / R0); shape (...)."""
     check_order(n)
     variant_coefficients(variant)
@@ -107,14 +108,26 @@ def _series(x, f, eps, order, variant, where, vector: bool):
 
 
 @readable
-def fluid_velocity(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
-                   variant: str = "paper", order: int = 3) -> Float[Array, "*points 3"]:
+def fluid_velocity(
+    x: Float[ArrayLike, "*points 3"],
+    f: Float[ArrayLike, ""],
+    eps: Float[ArrayLike, ""],
+    *,
+    variant: str = "paper",
+    order: int = 3,
+) -> Float[Array, "*points 3"]:
     """Fluid velocity ``sum_{n <= order} eps^n v^(n)(x)``; x shape (..., 3), returns (..., 3)."""
     return _series(x, f, eps, order, variant, "fluid_velocity", vector=True)
 
 
 @readable
-def fluid_pressure(x: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
-                   variant: str = "paper", order: int = 3) -> Float[Array, "*points"]:
+def fluid_pressure(
+    x: Float[ArrayLike, "*points 3"],
+    f: Float[ArrayLike, ""],
+    eps: Float[ArrayLike, ""],
+    *,
+    variant: str = "paper",
+    order: int = 3,
+) -> Float[Array, "*points"]:
     """Fluid pressure ``sum_{n <= order} eps^n p_f^(n)(x)``; x shape (..., 3), returns (...)."""
     return _series(x, f, eps, order, variant, "fluid_pressure", vector=False)

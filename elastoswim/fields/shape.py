@@ -5,11 +5,20 @@ theta is the polar angle of the deformed (spatial) surface, measured from the fo
 
 from __future__ import annotations
 
-from jaxtyping import Array, ArrayLike, Float
 import jax.numpy as jnp
+from jaxtyping import Array, ArrayLike, Float
 
 from .. import _poly
-from .._validate import readable, as_real, check_order, eps_failure, finite_failure, guard, overflow_failure, variant_coefficients
+from .._validate import (
+    as_real,
+    check_order,
+    eps_failure,
+    finite_failure,
+    guard,
+    overflow_failure,
+    readable,
+    variant_coefficients,
+)
 
 
 def _prepare(theta, f, where):
@@ -20,8 +29,9 @@ def _prepare(theta, f, where):
 
 
 @readable
-def surface_shape_term(theta: Float[ArrayLike, "*angles"], f: Float[ArrayLike, ""], n: int, *,
-                       variant: str = "paper") -> Float[Array, "*angles"]:
+def surface_shape_term(
+    theta: Float[ArrayLike, "*angles"], f: Float[ArrayLike, ""], n: int, *, variant: str = "paper"
+) -> Float[Array, "*angles"]:
     """Order-n shape coefficient ``s^(n)(theta)`` (units of R0); theta any shape, returns that shape."""
     check_order(n)
     shape = variant_coefficients(variant).shape
@@ -31,8 +41,14 @@ def surface_shape_term(theta: Float[ArrayLike, "*angles"], f: Float[ArrayLike, "
 
 
 @readable
-def surface_radius(theta: Float[ArrayLike, "*angles"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
-                   variant: str = "paper", order: int = 3) -> Float[Array, "*angles"]:
+def surface_radius(
+    theta: Float[ArrayLike, "*angles"],
+    f: Float[ArrayLike, ""],
+    eps: Float[ArrayLike, ""],
+    *,
+    variant: str = "paper",
+    order: int = 3,
+) -> Float[Array, "*angles"]:
     """Deformed surface ``r_s(theta) = 1 + sum_{n <= order} eps^n s^(n)(theta)`` (units of R0)."""
     check_order(order)
     shape = variant_coefficients(variant).shape

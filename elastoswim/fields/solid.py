@@ -9,14 +9,13 @@ reference area with the fluid stress at the deformed point, centroid gauge ``int
 
 from __future__ import annotations
 
+from functools import cache
+
+import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
-from functools import lru_cache
 
 from .. import _poly
-import jax.numpy as jnp
-
 from .._validate import (
-    readable,
     as_real,
     check_order,
     eps_failure,
@@ -24,6 +23,7 @@ from .._validate import (
     guard,
     overflow_failure,
     point_failures,
+    readable,
     variant_coefficients,
 )
 
@@ -33,7 +33,7 @@ def _solid_polys(variant: str, n: int):
     return variant_coefficients(variant).solid[n]
 
 
-@lru_cache(maxsize=None)
+@cache
 def _displacement_terms(variant: str, n: int):
     ur, uth, _ = _solid_polys(variant, n)
     alpha, beta = _poly.vector_terms(ur, uth)
@@ -42,7 +42,7 @@ def _displacement_terms(variant: str, n: int):
     return alpha, beta
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pressure_terms(variant: str, n: int):
     terms = _poly.scalar_terms(_solid_polys(variant, n)[2])
     assert _poly.is_regular(terms)
@@ -57,8 +57,9 @@ def _prepare(X, f, where):
 
 
 @readable
-def solid_displacement_term(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
-                            variant: str = "paper") -> Float[Array, "*points 3"]:
+def solid_displacement_term(
+    X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *, variant: str = "paper"
+) -> Float[Array, "*points 3"]:
     """Order-n coefficient ``u^(n)`` of the displacement (units of R0) at material points X (..., 3)."""
     terms = _displacement_terms(variant, n)
     X, f, failures = _prepare(X, f, "solid_displacement_term")
@@ -67,8 +68,9 @@ def solid_displacement_term(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike
 
 
 @readable
-def solid_pressure_term(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *,
-                        variant: str = "paper") -> Float[Array, "*points"]:
+def solid_pressure_term(
+    X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], n: int, *, variant: str = "paper"
+) -> Float[Array, "*points"]:
     """Order-n coefficient ``p_s^(n)`` of the solid pressure (units of the shear modulus); shape (...)."""
     terms = _pressure_terms(variant, n)
     X, f, failures = _prepare(X, f, "solid_pressure_term")
@@ -85,21 +87,36 @@ def _series(X, f, eps, order, variant, where, vector: bool):
     s = eps * f
     out = jnp.zeros_like(X if vector else X[..., 0])
     for n in range(1, order + 1):
-        unit = (_poly.evaluate_vector(*_displacement_terms(variant, n), X) if vector
-                else _poly.evaluate(_pressure_terms(variant, n), X))
+        unit = (
+            _poly.evaluate_vector(*_displacement_terms(variant, n), X)
+            if vector
+            else _poly.evaluate(_pressure_terms(variant, n), X)
+        )
         out = out + s**n * unit
     return guard(out, *failures, eps_failure(eps), overflow_failure(out, where))
 
 
 @readable
-def solid_displacement(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
-                       variant: str = "paper", order: int = 3) -> Float[Array, "*points 3"]:
+def solid_displacement(
+    X: Float[ArrayLike, "*points 3"],
+    f: Float[ArrayLike, ""],
+    eps: Float[ArrayLike, ""],
+    *,
+    variant: str = "paper",
+    order: int = 3,
+) -> Float[Array, "*points 3"]:
     """Displacement ``sum_{1 <= n <= order} eps^n u^(n)(X)``; X shape (..., 3), returns (..., 3)."""
     return _series(X, f, eps, order, variant, "solid_displacement", vector=True)
 
 
 @readable
-def solid_pressure(X: Float[ArrayLike, "*points 3"], f: Float[ArrayLike, ""], eps: Float[ArrayLike, ""], *,
-                   variant: str = "paper", order: int = 3) -> Float[Array, "*points"]:
+def solid_pressure(
+    X: Float[ArrayLike, "*points 3"],
+    f: Float[ArrayLike, ""],
+    eps: Float[ArrayLike, ""],
+    *,
+    variant: str = "paper",
+    order: int = 3,
+) -> Float[Array, "*points"]:
     """Solid pressure ``sum_{1 <= n <= order} eps^n p_s^(n)(X)``; X shape (..., 3), returns (...)."""
     return _series(X, f, eps, order, variant, "solid_pressure", vector=False)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import jax.numpy as jnp
@@ -25,7 +25,9 @@ def run_as_program(main) -> None:
     """``main()`` in a process of its own, started in float64 (re-started with ``JAX_ENABLE_X64=1`` if it
     was not: the environment carries it to the processes it spawns) and with a non-interactive
     matplotlib backend."""
-    restart_in_float64([sys.executable, *sys.orig_argv[1:]], {"MPLBACKEND": os.environ.get("MPLBACKEND", "Agg")})
+    restart_in_float64(
+        [sys.executable, *sys.orig_argv[1:]], {"MPLBACKEND": os.environ.get("MPLBACKEND", "Agg")}
+    )
     os.environ.setdefault("MPLBACKEND", "Agg")
     main()
 
@@ -35,7 +37,9 @@ def parse_args(description: str, argv=None) -> argparse.Namespace:
     require_float64(where="figures")
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--quick", action="store_true", help="coarse resolution, for the test suite")
-    parser.add_argument("--out", type=Path, default=Path("out"), help="folder for the PNG files (default: out)")
+    parser.add_argument(
+        "--out", type=Path, default=Path("out"), help="folder for the PNG files (default: out)"
+    )
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     return args
@@ -46,7 +50,7 @@ def save(fig, path: Path) -> None:
     print(f"wrote {path}")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _ubar(method: str, config):
     """One function per (method, config), so each sweep program compiles once per process."""
     return lambda p: es.mean_velocity(p, method, config)
@@ -56,5 +60,7 @@ def mean_velocity_batch(method: str, eps, L, nu, config=None):
     """Ubar of the sinusoid ``sin(nu t)`` over paired arrays eps, L, nu (nu may be a scalar): one sweep."""
     config = es.SwimmerConfig() if config is None else config
     eps, L, nu = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (eps, L, nu)))
-    batch = es.SwimmerParams(jnp.asarray(eps), jnp.asarray(L), es.Sinusoid(jnp.asarray(nu), jnp.ones(nu.shape)))
+    batch = es.SwimmerParams(
+        jnp.asarray(eps), jnp.asarray(L), es.Sinusoid(jnp.asarray(nu), jnp.ones(nu.shape))
+    )
     return np.asarray(es.sweep(_ubar(method, config), batch))

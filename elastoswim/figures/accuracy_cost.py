@@ -24,12 +24,12 @@ import time
 import traceback
 from dataclasses import dataclass
 
-from ._common import run_as_program, parse_args, save
-
 import jax
 import numpy as np
 
 import elastoswim as es
+
+from ._common import parse_args, run_as_program, save
 
 EPS, NU = 0.1, 10.0
 VARIANTS = ("paper", "consistent")
@@ -64,25 +64,57 @@ class Job:
 def plan(variant: str, quick: bool) -> list[Job]:
     """Every configuration of one variant (each compiles once)."""
     base = es.SwimmerConfig(variant=variant)
-    jobs = [Job("reference", "dopri8 rtol 1e-13", "ode", base.replace(**REFERENCE)),
-            Job("closed", "exact", "closed", base)]
-    points = {"quadrature": (5, 8) if quick else (5, 6, 8, 64),
-              "stroke": (8,) if quick else (5, 6, 8, 16, 64)}
+    jobs = [
+        Job("reference", "dopri8 rtol 1e-13", "ode", base.replace(**REFERENCE)),
+        Job("closed", "exact", "closed", base),
+    ]
+    points = {
+        "quadrature": (5, 8) if quick else (5, 6, 8, 64),
+        "stroke": (8,) if quick else (5, 6, 8, 16, 64),
+    }
     for method, ns in points.items():
-        jobs.append(Job(f"{method} limit", f"N={QUADRATURE_LIMIT}", method, base.replace(quadrature_points=QUADRATURE_LIMIT)))
+        jobs.append(
+            Job(
+                f"{method} limit",
+                f"N={QUADRATURE_LIMIT}",
+                method,
+                base.replace(quadrature_points=QUADRATURE_LIMIT),
+            )
+        )
         jobs += [Job(method, f"N={n}", method, base.replace(quadrature_points=n)) for n in ns]
     # --quick: one point per solver; the implicit kvaerno5 (slowest to compile) in the first variant only.
     quick_kvaerno5 = (1e-6,) if variant == VARIANTS[0] else ()
-    adaptive = {"tsit5": (1e-6,), "dopri8": (1e-12,), "kvaerno5": quick_kvaerno5} if quick else {
-        "tsit5": (1e-4, 1e-6, 1e-8, 1e-10, 1e-12), "dopri5": (1e-4, 1e-6, 1e-8, 1e-10),
-        "dopri8": (1e-6, 1e-8, 1e-9, 1e-10, 1e-12), "heun": (1e-3, 1e-4), "kvaerno5": (1e-5, 1e-8)}
+    adaptive = (
+        {"tsit5": (1e-6,), "dopri8": (1e-12,), "kvaerno5": quick_kvaerno5}
+        if quick
+        else {
+            "tsit5": (1e-4, 1e-6, 1e-8, 1e-10, 1e-12),
+            "dopri5": (1e-4, 1e-6, 1e-8, 1e-10),
+            "dopri8": (1e-6, 1e-8, 1e-9, 1e-10, 1e-12),
+            "heun": (1e-3, 1e-4),
+            "kvaerno5": (1e-5, 1e-8),
+        }
+    )
     for solver, rtols in adaptive.items():
-        jobs += [Job(solver, f"rtol {rtol:.0e}", "ode", base.replace(solver=solver, rtol=rtol, atol=rtol * 1e-3))
-                 for rtol in rtols]
-    constant = {"heun": (128,)} if quick else {"tsit5": (8, 16, 32, 64), "dopri8": (4, 8, 16), "heun": (64, 256, 1024)}
+        jobs += [
+            Job(solver, f"rtol {rtol:.0e}", "ode", base.replace(solver=solver, rtol=rtol, atol=rtol * 1e-3))
+            for rtol in rtols
+        ]
+    constant = (
+        {"heun": (128,)}
+        if quick
+        else {"tsit5": (8, 16, 32, 64), "dopri8": (4, 8, 16), "heun": (64, 256, 1024)}
+    )
     for solver, steps in constant.items():
-        jobs += [Job(f"{solver} constant", f"{n} steps", "ode",
-                     base.replace(solver=solver, step="constant", steps_per_cycle=n)) for n in steps]
+        jobs += [
+            Job(
+                f"{solver} constant",
+                f"{n} steps",
+                "ode",
+                base.replace(solver=solver, step="constant", steps_per_cycle=n),
+            )
+            for n in steps
+        ]
     for order in () if quick else (1, 2):  # the truncated model's converged limit (full mode only)
         jobs.append(Job(f"order {order}", "dopri8 rtol 1e-12", "ode", base.replace(order=order, **CHECK)))
     return jobs
@@ -119,7 +151,7 @@ class Variant:
         self.jobs = plan(variant, quick)
         self.samples: dict = {}
 
-    def compile(self) -> "Variant":
+    def compile(self) -> Variant:
         self.fns, self.ubar, self.compile_s = [], [], []
         for job in self.jobs:
             fn = jax.jit(lambda p, job=job: es.mean_velocity(p, job.method, job.config))
@@ -127,8 +159,11 @@ class Variant:
             self.ubar.append({L: float(fn(p)) for L, p in self.params.items()})  # compiles on the first
             self.compile_s.append(time.perf_counter() - start)
             self.fns.append(fn)
-        self.repeats = {(i, L): repeats_for(fn, p, self.target)
-                        for i, fn in enumerate(self.fns) for L, p in self.params.items()}
+        self.repeats = {
+            (i, L): repeats_for(fn, p, self.target)
+            for i, fn in enumerate(self.fns)
+            for L, p in self.params.items()
+        }
         return self
 
     def round(self) -> None:
@@ -136,10 +171,22 @@ class Variant:
             self.samples.setdefault((i, L), []).append(batch_ms(self.fns[i], self.params[L], repeats))
 
     def rows(self) -> list[dict]:
-        return [dict(variant=self.variant, L=L, family=job.family, setting=job.setting, method=job.method,
-                     ubar=self.ubar[i][L], compile_s=self.compile_s[i], repeats=self.repeats[(i, L)],
-                     ms=statistics.median(self.samples[(i, L)]), ms_batches=self.samples[(i, L)])
-                for i, job in enumerate(self.jobs) for L in self.lengths]
+        return [
+            dict(
+                variant=self.variant,
+                L=L,
+                family=job.family,
+                setting=job.setting,
+                method=job.method,
+                ubar=self.ubar[i][L],
+                compile_s=self.compile_s[i],
+                repeats=self.repeats[(i, L)],
+                ms=statistics.median(self.samples[(i, L)]),
+                ms_batches=self.samples[(i, L)],
+            )
+            for i, job in enumerate(self.jobs)
+            for L in self.lengths
+        ]
 
 
 def _worker(variant: str, quick: bool, conn) -> None:
@@ -151,7 +198,7 @@ def _worker(variant: str, quick: bool, conn) -> None:
             work.round()
             conn.send(("done", None))
         conn.send(("rows", work.rows()))
-    except Exception:  # noqa: BLE001 - reported by the parent
+    except Exception:
         conn.send(("error", traceback.format_exc()))
 
 
@@ -174,8 +221,10 @@ def measure(quick: bool) -> tuple[list[dict], float]:
     own = Variant(VARIANTS[0], quick).compile()
     compiled = time.perf_counter() - start
     _expect(conn, "compiled")
-    print(f"compiled and warmed up: {VARIANTS[0]} in {compiled:.1f} s, {VARIANTS[1]} in "
-          f"{time.perf_counter() - start:.1f} s (in parallel)")
+    print(
+        f"compiled and warmed up: {VARIANTS[0]} in {compiled:.1f} s, {VARIANTS[1]} in "
+        f"{time.perf_counter() - start:.1f} s (in parallel)"
+    )
     trivial = jax.jit(lambda p: p.eps + p.L)
     params = own.params[10.0]
     trivial_repeats, overhead = repeats_for(trivial, params, own.target), []
@@ -203,8 +252,11 @@ def analyse(rows: list[dict]) -> dict:
         get = {r["family"]: r for r in sub if r["family"] not in STYLE}
         ref = get["reference"]["ubar"]
         check = next(r for r in sub if r["family"] == "dopri8" and r["setting"] == "rtol 1e-12")
-        floors = {"closed: far field + small stroke": None, "quadrature: small stroke (fixed L)": get["quadrature limit"],
-                  "stroke: finite stroke beyond first order": get["stroke limit"]}
+        floors = {
+            "closed: far field + small stroke": None,
+            "quadrature: small stroke (fixed L)": get["quadrature limit"],
+            "stroke: finite stroke beyond first order": get["stroke limit"],
+        }
         floors |= {f"{name}: truncation in eps": get[name] for name in ("order 1", "order 2") if name in get}
         model = {}
         for name, r in floors.items():
@@ -214,9 +266,14 @@ def analyse(rows: list[dict]) -> dict:
         for r in sub:
             if r["family"] not in STYLE:
                 continue
-            limit = {"closed": r["ubar"], "quadrature": get["quadrature limit"]["ubar"],
-                     "stroke": get["stroke limit"]["ubar"]}.get(r["family"], ref)
-            points.append(dict(r, total_error=relative(r["ubar"], ref), numerical_error=relative(r["ubar"], limit)))
+            limit = {
+                "closed": r["ubar"],
+                "quadrature": get["quadrature limit"]["ubar"],
+                "stroke": get["stroke limit"]["ubar"],
+            }.get(r["family"], ref)
+            points.append(
+                dict(r, total_error=relative(r["ubar"], ref), numerical_error=relative(r["ubar"], limit))
+            )
         front, best = [], np.inf
         for p in sorted(points, key=lambda p: (p["ms"], p["total_error"])):
             if max(p["total_error"], FLOOR) < best:
@@ -226,28 +283,47 @@ def analyse(rows: list[dict]) -> dict:
         for target in (1e-6, 1e-10):
             ok = [p for p in points if p["method"] == "ode" and p["total_error"] <= target]
             cheapest[f"{target:.0e}"] = min(ok, key=lambda p: p["ms"]) if ok else None
-        panels[key] = dict(reference=ref, reference_check=relative(check["ubar"], ref), model=model, points=points,
-                           front=front, cheapest_ode=cheapest,
-                           reference_cost=dict(ms=get["reference"]["ms"], compile_s=get["reference"]["compile_s"]),
-                           truncation_cost={n: get[n]["ms"] for n in ("order 1", "order 2") if n in get})
+        panels[key] = dict(
+            reference=ref,
+            reference_check=relative(check["ubar"], ref),
+            model=model,
+            points=points,
+            front=front,
+            cheapest_ode=cheapest,
+            reference_cost=dict(ms=get["reference"]["ms"], compile_s=get["reference"]["compile_s"]),
+            truncation_cost={n: get[n]["ms"] for n in ("order 1", "order 2") if n in get},
+        )
     return panels
 
 
 def report(panels: dict) -> None:
     for (variant, L), panel in panels.items():
-        print(f"\n== variant {variant}, L = {L:g}: U_ref = {panel['reference']:.15e} (dopri8 rtol 1e-13), "
-              f"|U(rtol 1e-12)/U_ref - 1| = {panel['reference_check']:.1e}")
+        print(
+            f"\n== variant {variant}, L = {L:g}: U_ref = {panel['reference']:.15e} (dopri8 rtol 1e-13), "
+            f"|U(rtol 1e-12)/U_ref - 1| = {panel['reference_check']:.1e}"
+        )
         print(f"{'method':<18}{'setting':<14}{'ms':>9}{'numerical':>11}{'total':>10}  front")
         front = {id(p) for p in panel["front"]}
         for p in panel["points"]:
-            print(f"{p['family']:<18}{p['setting']:<14}{p['ms']:9.4f}{p['numerical_error']:11.1e}"
-                  f"{p['total_error']:10.1e}  {'*' if id(p) in front else ''}")
-        print("Pareto front: " + ", ".join(f"{p['family']} {p['setting']} ({p['ms']:.3f} ms, {p['total_error']:.0e})"
-                                           for p in panel["front"]))
+            print(
+                f"{p['family']:<18}{p['setting']:<14}{p['ms']:9.4f}{p['numerical_error']:11.1e}"
+                f"{p['total_error']:10.1e}  {'*' if id(p) in front else ''}"
+            )
+        print(
+            "Pareto front: "
+            + ", ".join(
+                f"{p['family']} {p['setting']} ({p['ms']:.3f} ms, {p['total_error']:.0e})"
+                for p in panel["front"]
+            )
+        )
         for name, m in panel["model"].items():
             print(f"model error {name:<40} {m['error']:.2e}")
         for target, p in panel["cheapest_ode"].items():
-            text = "none" if p is None else f"{p['family']} {p['setting']}: {p['ms']:.4f} ms (error {p['total_error']:.1e})"
+            text = (
+                "none"
+                if p is None
+                else f"{p['family']} {p['setting']}: {p['ms']:.4f} ms (error {p['total_error']:.1e})"
+            )
             print(f"cheapest ODE with total error <= {target}: {text}")
 
 
@@ -267,8 +343,11 @@ def against_the_full_solution(lengths) -> dict:
         i = matches[0]
         ms = 1e3 * float(np.nansum(table.seconds[i]))
         for variant in VARIANTS:
-            out[(variant, L)] = (float(abs(comparison.relative(variant)[i, 0])),
-                                 float(comparison.error[i, 0] / abs(comparison.full[i, 0])), ms)
+            out[(variant, L)] = (
+                float(abs(comparison.relative(variant)[i, 0])),
+                float(comparison.error[i, 0] / abs(comparison.full[i, 0])),
+                ms,
+            )
     return out
 
 
@@ -277,9 +356,19 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
 
     lengths = sorted({L for _, L in panels})
     truth = against_the_full_solution(lengths)
-    fig, axes = plt.subplots(len(lengths), len(VARIANTS), figsize=(6.4 * len(VARIANTS), 4.4 * len(lengths) + 1.1),
-                             squeeze=False, sharex=True, sharey=True)
-    every = [p["ms"] for panel in panels.values() for p in panel["points"]] + [overhead_ms] + [t[2] for t in truth.values()]
+    fig, axes = plt.subplots(
+        len(lengths),
+        len(VARIANTS),
+        figsize=(6.4 * len(VARIANTS), 4.4 * len(lengths) + 1.1),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+    )
+    every = (
+        [p["ms"] for panel in panels.values() for p in panel["points"]]
+        + [overhead_ms]
+        + [t[2] for t in truth.values()]
+    )
     xlim = (min(every) / 1.6, max(every) * 1.6)
     handles = {}
     for (variant, L), panel in panels.items():
@@ -291,25 +380,63 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
             if not pts:
                 continue
             x, size = [p["ms"] for p in pts], 9 if marker == "*" else 5
-            (h,) = ax.loglog(x, [max(p["total_error"], FLOOR) for p in pts], marker=marker, ls=ls, color=colour,
-                             ms=size, lw=0.8, label=label)
+            (h,) = ax.loglog(
+                x,
+                [max(p["total_error"], FLOOR) for p in pts],
+                marker=marker,
+                ls=ls,
+                color=colour,
+                ms=size,
+                lw=0.8,
+                label=label,
+            )
             handles.setdefault(label, h)
-            if family in ("closed", "quadrature", "stroke"):  # numerical error differs from the total only here
-                ax.loglog(x, [max(p["numerical_error"], FLOOR) for p in pts], marker=marker, ls="none",
-                          mfc="none", color=colour, ms=size)
+            if family in (
+                "closed",
+                "quadrature",
+                "stroke",
+            ):  # numerical error differs from the total only here
+                ax.loglog(
+                    x,
+                    [max(p["numerical_error"], FLOOR) for p in pts],
+                    marker=marker,
+                    ls="none",
+                    mfc="none",
+                    color=colour,
+                    ms=size,
+                )
             if family in ("quadrature", "stroke"):
                 for p in pts[:4]:  # the first few N: their numerical errors crowd further down
-                    ax.annotate(p["setting"][2:], (p["ms"], max(p["numerical_error"], FLOOR)), fontsize=6,
-                                color=colour, xytext=(5, -2), textcoords="offset points")
+                    ax.annotate(
+                        p["setting"][2:],
+                        (p["ms"], max(p["numerical_error"], FLOOR)),
+                        fontsize=6,
+                        color=colour,
+                        xytext=(5, -2),
+                        textcoords="offset points",
+                    )
         front = panel["front"]
         y = [max(p["total_error"], FLOOR) for p in front]
-        (h,) = ax.step([p["ms"] for p in front] + [xlim[1]], y + y[-1:], where="post", color="k", lw=1.8,
-                       alpha=0.35, zorder=0, label="Pareto front of the total error (non-dominated points)")
+        (h,) = ax.step(
+            [p["ms"] for p in front] + [xlim[1]],
+            y + y[-1:],
+            where="post",
+            color="k",
+            lw=1.8,
+            alpha=0.35,
+            zorder=0,
+            label="Pareto front of the total error (non-dominated points)",
+        )
         handles.setdefault(h.get_label(), h)
         for p in front:
             if p["method"] == "ode":
-                ax.annotate(f"{p['family'].replace(' constant', '')} {p['setting']}", (p["ms"], y[front.index(p)]),
-                            fontsize=6.5, xytext=(5, -9), textcoords="offset points")
+                ax.annotate(
+                    f"{p['family'].replace(' constant', '')} {p['setting']}",
+                    (p["ms"], y[front.index(p)]),
+                    fontsize=6.5,
+                    xytext=(5, -9),
+                    textcoords="offset points",
+                )
         groups = {}
         for name, m in panel["model"].items():
             groups.setdefault(f"{max(m['error'], FLOOR):.3e}", []).append(name.split(":")[0])
@@ -317,36 +444,87 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
             error = float(key)
             colour = {"c": "C3", "q": "C0", "s": "C9"}.get(names[0][0], "0.35")
             ax.axhline(error, color=colour, ls="--", lw=0.9, zorder=0)
-            text = f"model error, {' = '.join(names)}: {error:.2g}" + (" (Ubar = 0)" if names[0].startswith("order")
-                                                                         and error == 1.0 else "")
-            ax.text(0.99, error, text, transform=ax.get_yaxis_transform(), fontsize=6.5, color=colour, ha="right",
-                    va="top" if names[0] == "closed" else "bottom")
+            text = f"model error, {' = '.join(names)}: {error:.2g}" + (
+                " (Ubar = 0)" if names[0].startswith("order") and error == 1.0 else ""
+            )
+            ax.text(
+                0.99,
+                error,
+                text,
+                transform=ax.get_yaxis_transform(),
+                fontsize=6.5,
+                color=colour,
+                ha="right",
+                va="top" if names[0] == "closed" else "bottom",
+            )
         if (variant, L) in truth:
             model_error, own_error, ms = truth[(variant, L)]
-            (h,) = ax.loglog([ms], [own_error], "kP", ms=9, label="full-order FEM solution: its cost and own error")
+            (h,) = ax.loglog(
+                [ms], [own_error], "kP", ms=9, label="full-order FEM solution: its cost and own error"
+            )
             handles.setdefault(h.get_label(), h)
             ax.axhline(model_error, color="k", ls="-.", lw=1.1, zorder=0)
-            ax.text(0.01, model_error, f"the model against the full solution (fixed L): {model_error:.2g}",
-                    transform=ax.get_yaxis_transform(), fontsize=6.5, ha="left", va="bottom")
+            ax.text(
+                0.01,
+                model_error,
+                f"the model against the full solution (fixed L): {model_error:.2g}",
+                transform=ax.get_yaxis_transform(),
+                fontsize=6.5,
+                ha="left",
+                va="bottom",
+            )
         ax.axhspan(FLOOR / 3, panel["reference_check"], color="0.9", zorder=-1)
-        ax.text(0.99, FLOOR, f"grey: below the reference's own convergence check ({panel['reference_check']:.0e})",
-                transform=ax.get_yaxis_transform(), fontsize=6.5, color="0.4", ha="right", va="center")
+        ax.text(
+            0.99,
+            FLOOR,
+            f"grey: below the reference's own convergence check ({panel['reference_check']:.0e})",
+            transform=ax.get_yaxis_transform(),
+            fontsize=6.5,
+            color="0.4",
+            ha="right",
+            va="center",
+        )
         ax.axvline(overhead_ms, color="0.5", ls=":", lw=0.9, zorder=0)
-        ax.text(overhead_ms, 1e-15, " call overhead of a trivial jitted function", rotation=90, fontsize=6,
-                color="0.4", ha="right", va="bottom")
+        ax.text(
+            overhead_ms,
+            1e-15,
+            " call overhead of a trivial jitted function",
+            rotation=90,
+            fontsize=6,
+            color="0.4",
+            ha="right",
+            va="bottom",
+        )
         ax.set_title(rf"variant {variant}, $L = {L:g}$, $\epsilon = {EPS}$, $f = \sin({NU:g}t)$", fontsize=10)
         ax.grid(True, which="major", alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("wall time per evaluation (ms; jitted, warm)")
     for row in axes:
         row[0].set_ylabel(r"relative error $|\bar U/\bar U_{ref} - 1|$")
-    handles["hollow"] = plt.Line2D([], [], marker="s", mfc="none", color="0.3", ls="none",
-                                   label="hollow: numerical error vs own converged limit (ODE: = total)")
-    handles["floor"] = plt.Line2D([], [], ls="none", label=f"errors < {FLOOR:.0e} (exact zeros) drawn at {FLOOR:.0e}")
+    handles["hollow"] = plt.Line2D(
+        [],
+        [],
+        marker="s",
+        mfc="none",
+        color="0.3",
+        ls="none",
+        label="hollow: numerical error vs own converged limit (ODE: = total)",
+    )
+    handles["floor"] = plt.Line2D(
+        [], [], ls="none", label=f"errors < {FLOOR:.0e} (exact zeros) drawn at {FLOOR:.0e}"
+    )
     bottom = 1.0 / (4.4 * len(lengths) + 1.1)
-    fig.legend(handles=list(handles.values()), loc="lower center", ncol=3, fontsize=7.5, frameon=False,
-               bbox_to_anchor=(0.5, 0.0))
-    fig.suptitle("accuracy against cost of the mean swimming velocity (reference: full-model ODE, dopri8 rtol 1e-13)")
+    fig.legend(
+        handles=list(handles.values()),
+        loc="lower center",
+        ncol=3,
+        fontsize=7.5,
+        frameon=False,
+        bbox_to_anchor=(0.5, 0.0),
+    )
+    fig.suptitle(
+        "accuracy against cost of the mean swimming velocity (reference: full-model ODE, dopri8 rtol 1e-13)"
+    )
     fig.tight_layout(rect=(0, 1.05 * bottom, 1, 1))
     save(fig, path)
     plt.close(fig)
@@ -360,10 +538,19 @@ def main(argv=None) -> None:
     report(panels)
     print(f"\ncall overhead of a trivial jitted function of the same parameters: {overhead:.4f} ms")
     plot(panels, overhead, args.out / "accuracy_cost.png")
-    data = dict(scene=dict(eps=EPS, nu=NU, forcing="sinusoid", quick=args.quick, floor=FLOOR, reference=REFERENCE,
-                           time="ms per jitted, warm evaluation; median over batches",
-                           trivial_jit_call_ms=overhead),
-                panels=[dict(variant=v, L=L, **{k: val for k, val in p.items()}) for (v, L), p in panels.items()])
+    data = dict(
+        scene=dict(
+            eps=EPS,
+            nu=NU,
+            forcing="sinusoid",
+            quick=args.quick,
+            floor=FLOOR,
+            reference=REFERENCE,
+            time="ms per jitted, warm evaluation; median over batches",
+            trivial_jit_call_ms=overhead,
+        ),
+        panels=[dict(variant=v, L=L, **{k: val for k, val in p.items()}) for (v, L), p in panels.items()],
+    )
     (args.out / "accuracy_cost.json").write_text(json.dumps(data, indent=1))
     print(f"wrote {args.out / 'accuracy_cost.json'} ({time.perf_counter() - start:.1f} s)")
 

@@ -34,9 +34,17 @@ def main(argv=None) -> None:
     ax1.plot(L_fem, c1_fem * L_fem**2, "ko", ms=5, label="full solution")
     for top, colour in zip((-2, -4, -5, -6), plt.cm.Blues(np.linspace(0.4, 1.0, 4)), strict=True):
         partial = {m: c for m, c in SWIM_C1.items() if m >= top}
-        ax1.plot(L, laurent_sum(partial, L) * L**2, color=colour, lw=1.2, label=f"consistent through $L^{{{top}}}$")
-        err.loglog(L_fem, np.abs(laurent_sum(partial, L_fem) / c1_fem - 1), "-o", ms=3, color=colour,
-                   label=f"c1 through $L^{{{top}}}$")
+        ax1.plot(
+            L, laurent_sum(partial, L) * L**2, color=colour, lw=1.2, label=f"consistent through $L^{{{top}}}$"
+        )
+        err.loglog(
+            L_fem,
+            np.abs(laurent_sum(partial, L_fem) / c1_fem - 1),
+            "-o",
+            ms=3,
+            color=colour,
+            label=f"c1 through $L^{{{top}}}$",
+        )
     ax1.plot(L, laurent_sum(calibrated[1], L) * L**2, "--", color="C1", label="calibrated")
     ax1.set_ylabel(r"$c_1 L^2$")
     ax3.plot(L_fem, c3_fem * L_fem**2, "ko", ms=5, label="full solution")
@@ -46,10 +54,22 @@ def main(argv=None) -> None:
     ax3.set_ylabel(r"$c_3 L^2$")
     for name, colour, style in (("consistent", "C0", "-s"), ("calibrated", "C1", "--s")):
         model = consistent if name == "consistent" else calibrated
-        err.loglog(L_fem, np.abs(laurent_sum(model[3], L_fem) / c3_fem - 1), style, ms=3, color=colour,
-                   label=f"c3 {name}")
-    err.loglog(L_fem, np.abs(laurent_sum(calibrated[1], L_fem) / c1_fem - 1), "--o", ms=3, color="C1",
-               label="c1 calibrated (in the fit)")
+        err.loglog(
+            L_fem,
+            np.abs(laurent_sum(model[3], L_fem) / c3_fem - 1),
+            style,
+            ms=3,
+            color=colour,
+            label=f"c3 {name}",
+        )
+    err.loglog(
+        L_fem,
+        np.abs(laurent_sum(calibrated[1], L_fem) / c1_fem - 1),
+        "--o",
+        ms=3,
+        color="C1",
+        label="c1 calibrated (in the fit)",
+    )
     for ax in (ax1, ax3):
         ax.set_xscale("log")
         ax.set_xlabel("L")

@@ -6,12 +6,12 @@ variant "consistent" is ``s^(2) = -(37/76) f^2 P2``, ``s^(3) = -(1213/50160) f^3
 
 from __future__ import annotations
 
-from ._common import run_as_program, parse_args, save
-
 import jax.numpy as jnp
 import matplotlib.pyplot as plt
 
 import elastoswim as es
+
+from ._common import parse_args, run_as_program, save
 
 EPS, FORCE = 0.45, 1.0
 STYLES = {"paper": dict(color="C3", ls="-"), "consistent": dict(color="C0", ls="--")}
@@ -25,7 +25,9 @@ def main(argv=None) -> None:
     for variant, style in STYLES.items():
         r = es.surface_radius(theta, FORCE, EPS, variant=variant)
         aspect = float(es.aspect_ratio(FORCE, EPS, variant=variant))
-        ax.plot(r * jnp.sin(theta), r * jnp.cos(theta), lw=2, label=f"{variant} (aspect {aspect:.3f})", **style)
+        ax.plot(
+            r * jnp.sin(theta), r * jnp.cos(theta), lw=2, label=f"{variant} (aspect {aspect:.3f})", **style
+        )
     ax.annotate("", xy=(0, 1.45), xytext=(0, 1.12), arrowprops=dict(arrowstyle="->", lw=1.5))
     ax.text(0.05, 1.3, "force, $e_z$")
     ax.set_aspect("equal")

@@ -16,17 +16,17 @@ from __future__ import annotations
 
 import warnings
 
-from ._common import run_as_program, mean_velocity_batch, parse_args, save
-
 import jax.numpy as jnp
 import matplotlib.pyplot as plt
-from matplotlib.ticker import NullFormatter
 import numpy as np
+from matplotlib.ticker import NullFormatter
 
 import elastoswim as es
 from elastoswim import rigid_pair as ts
 from elastoswim._validate import EXPANSION_WARN
 from elastoswim.constants import VARIANTS
+
+from ._common import mean_velocity_batch, parse_args, run_as_program, save
 
 EPS = 0.1
 
@@ -34,8 +34,13 @@ EPS = 0.1
 def reflection_panel(ax) -> None:
     L = 2.0 + np.geomspace(2e-3, 60.0, 200)
     approach = np.abs(np.asarray(ts.first_reflection_error(jnp.asarray(L), terms=2000)))
-    equal = np.abs(np.asarray(ts.first_reflection_equal_velocity(jnp.asarray(L))
-                              * ts.equal_velocity_drag(jnp.asarray(L), terms=2000)) - 1)
+    equal = np.abs(
+        np.asarray(
+            ts.first_reflection_equal_velocity(jnp.asarray(L))
+            * ts.equal_velocity_drag(jnp.asarray(L), terms=2000)
+        )
+        - 1
+    )
     ax.loglog(L - 2, approach, "-", color="C0", label="approach (the swimmer's stroke)")
     ax.loglog(L - 2, equal, "-", color="C1", label="equal velocities (its drift)")
     ax.loglog(L - 2, 15 / (4 * L**4), "--", color="0.4", label=r"$15/(4L^4)$ (Jeffrey & Onishi)")
@@ -56,7 +61,9 @@ def error_map(ax, fig, Ls, nus, method, reference, feasible, title) -> None:
     mesh = ax.pcolormesh(Ls, nus, error.T, cmap="viridis", vmin=-8, vmax=0, shading="nearest")
     ax.contour(Ls, nus, error.T, levels=[-3, -2], colors="w", linewidths=0.8)
     contact = np.geomspace(nus[0], nus[-1], 100)
-    ax.plot(es.params.CONTACT + 4 / contact, contact, "k-", lw=1.2, label="contact: $L = 2 + 4/\\nu$ (raises)")
+    ax.plot(
+        es.params.CONTACT + 4 / contact, contact, "k-", lw=1.2, label="contact: $L = 2 + 4/\\nu$ (raises)"
+    )
     ax.axvline(ts.REFLECTION_LIMIT, color="0.7", lw=1, label="first reflection off > 1 % (warns)")
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -77,8 +84,13 @@ def expansion_panel(ax) -> None:
         ax.plot(x, 1 + u2 * x**2, color=colour, label=rf"{variant}: $U_2 = {VARIANTS[variant].velocity2}$")
         ax.axvline((-1 / u2) ** 0.5, color=colour, ls=":", lw=0.8)
     ax.axhline(0.0, color="k", lw=0.5)
-    ax.axvspan(EXPANSION_WARN ** (1 / 4), x[-1], color="0.9", zorder=0,
-               label=rf"warns: $(\epsilon f)^4 > {EXPANSION_WARN:g}$ (order 3)")
+    ax.axvspan(
+        EXPANSION_WARN ** (1 / 4),
+        x[-1],
+        color="0.9",
+        zorder=0,
+        label=rf"warns: $(\epsilon f)^4 > {EXPANSION_WARN:g}$ (order 3)",
+    )
     ax.set_xlabel(r"$\epsilon |f|$")
     ax.set_ylabel("B's mobility $U_B / f_B$")
     ax.set_title("(d) the eps-expansion: B's mobility changes sign", fontsize=9)
@@ -90,19 +102,40 @@ def ode_panels(ax_cycles, ax_nu, quick: bool) -> None:
     exact = length.replace(quadrature_points=256)
     cycles = [1, 8] if quick else [1, 2, 4, 8, 16, 32, 64]
     nus = np.geomspace(1.0, 1e3, 4 if quick else 10)
-    settings = [("tsit5", 1e-6), ("tsit5", 1e-10)] if quick else [("tsit5", 1e-6), ("tsit5", 1e-8), ("tsit5", 1e-10),
-                                                                  ("dopri5", 1e-8), ("dopri8", 1e-8)]
+    settings = (
+        [("tsit5", 1e-6), ("tsit5", 1e-10)]
+        if quick
+        else [("tsit5", 1e-6), ("tsit5", 1e-8), ("tsit5", 1e-10), ("dopri5", 1e-8), ("dopri8", 1e-8)]
+    )
     p = es.SwimmerParams(EPS, 10.0, es.Sinusoid(10.0))
-    for (solver, rtol), colour in zip(settings, ["C1", "C2", "C4", "C3", "C0"]):
+    colours = (
+        ["C1", "C2", "C4", "C3", "C0"] if not quick else ["C1", "C4"]
+    )  # one per setting, kept across modes
+    for (solver, rtol), colour in zip(settings, colours, strict=True):
         config = length.replace(solver=solver, rtol=rtol, atol=rtol * 1e-3, max_steps=1_000_000)
-        errors = [abs(float(es.mean_velocity(p, "ode", config.replace(cycles=n) if n > 1 else config))
-                      / float(es.mean_velocity(p, "stroke", exact)) - 1) for n in cycles]
-        ax_cycles.loglog(cycles, np.maximum(errors, 1e-16), "o-", color=colour, ms=3, label=f"{solver}, rtol {rtol:g}")
+        errors = [
+            abs(
+                float(es.mean_velocity(p, "ode", config.replace(cycles=n) if n > 1 else config))
+                / float(es.mean_velocity(p, "stroke", exact))
+                - 1
+            )
+            for n in cycles
+        ]
+        ax_cycles.loglog(
+            cycles, np.maximum(errors, 1e-16), "o-", color=colour, ms=3, label=f"{solver}, rtol {rtol:g}"
+        )
         errors = []
         for nu in nus:  # one compiled program per configuration, reused for every nu
             q = es.SwimmerParams(EPS, 10.0, es.Sinusoid(nu))
-            errors.append(abs(float(es.mean_velocity(q, "ode", config)) / float(es.mean_velocity(q, "stroke", exact)) - 1))
-        ax_nu.loglog(nus, np.maximum(errors, 1e-16), "o-", color=colour, ms=3, label=f"{solver}, rtol {rtol:g}")
+            errors.append(
+                abs(
+                    float(es.mean_velocity(q, "ode", config)) / float(es.mean_velocity(q, "stroke", exact))
+                    - 1
+                )
+            )
+        ax_nu.loglog(
+            nus, np.maximum(errors, 1e-16), "o-", color=colour, ms=3, label=f"{solver}, rtol {rtol:g}"
+        )
     ax_cycles.set_xlabel("cycles integrated")
     ax_cycles.set_ylabel("relative error of Ubar")
     ax_cycles.set_title(r"(e) long runs: $L = 10$, $\nu = 10$, length actuation", fontsize=9)
@@ -124,8 +157,9 @@ def full_order_panels(axes) -> None:
     L, eps = comparison.L[order], comparison.eps
     for ax, variant, label in zip(axes, VARIANTS, "gh", strict=True):
         error = (np.abs(comparison.relative(variant)) + comparison.error / np.abs(comparison.full))[order]
-        mesh = ax.pcolormesh(L, eps, np.ma.masked_invalid(error).T, norm=LogNorm(1e-4, 1.0), shading="nearest",
-                             cmap="magma_r")
+        mesh = ax.pcolormesh(
+            L, eps, np.ma.masked_invalid(error).T, norm=LogNorm(1e-4, 1.0), shading="nearest", cmap="magma_r"
+        )
         if np.isfinite(error).sum() > 3:
             lines = ax.contour(L, eps, np.ma.masked_invalid(error).T, levels=[0.01, 0.1], colors=["w", "k"])
             ax.clabel(lines, fmt={0.01: "1 %", 0.1: "10 %"}, fontsize=7)
@@ -152,10 +186,17 @@ def main(argv=None) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", es.ExpansionWarning)
         reflection_panel(axes[0, 0])
-        error_map(axes[0, 1], fig, Ls, nus, "closed", reference, feasible,
-                  r"(b) closed form vs ODE (paper, $\epsilon = 0.1$); white: contact")
-        error_map(axes[0, 2], fig, Ls, nus, "stroke", reference, feasible,
-                  "(c) stroke quadrature vs ODE")
+        error_map(
+            axes[0, 1],
+            fig,
+            Ls,
+            nus,
+            "closed",
+            reference,
+            feasible,
+            r"(b) closed form vs ODE (paper, $\epsilon = 0.1$); white: contact",
+        )
+        error_map(axes[0, 2], fig, Ls, nus, "stroke", reference, feasible, "(c) stroke quadrature vs ODE")
         expansion_panel(axes[1, 0])
         ode_panels(axes[1, 1], axes[1, 2], args.quick)
         full_order_panels(axes[2, :2])

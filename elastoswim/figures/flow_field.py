@@ -8,13 +8,13 @@ order v3 (the egg shape's P1/P3 part) survives.
 
 from __future__ import annotations
 
-from ._common import run_as_program, parse_args, save
-
 import jax.numpy as jnp
 import matplotlib.pyplot as plt
 import numpy as np
 
 import elastoswim as es
+
+from ._common import parse_args, run_as_program, save
 
 EPS, FORCE, EXTENT = 0.3, 1.0, 3.0
 MIRROR = jnp.array([1.0, 1.0, -1.0])
@@ -45,12 +45,26 @@ def main(argv=None) -> None:
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.6), sharey=True)
     speed = np.linalg.norm(v, axis=-1)
-    axes[0].streamplot(np.asarray(X), np.asarray(Z), v[..., 0], v[..., 2], color=speed, cmap="viridis",
-                       density=1.2 if args.quick else 2.0, linewidth=0.8)
+    axes[0].streamplot(
+        np.asarray(X),
+        np.asarray(Z),
+        v[..., 0],
+        v[..., 2],
+        color=speed,
+        cmap="viridis",
+        density=1.2 if args.quick else 2.0,
+        linewidth=0.8,
+    )
     axes[0].set_title(rf"lab-frame flow, $\epsilon = {EPS}$, $f = {FORCE:g}$")
     level = np.linalg.norm(asymmetry, axis=-1)
-    image = axes[1].pcolormesh(np.asarray(X), np.asarray(Z), np.log10(level + 1e-30), cmap="magma",
-                               vmin=np.nanmax(np.log10(level)) - 3, shading="auto")
+    image = axes[1].pcolormesh(
+        np.asarray(X),
+        np.asarray(Z),
+        np.log10(level + 1e-30),
+        cmap="magma",
+        vmin=np.nanmax(np.log10(level)) - 3,
+        shading="auto",
+    )
     fig.colorbar(image, ax=axes[1], label=r"$\log_{10} |v(x) + M v(Mx)|$")
     axes[1].set_title(r"fore-aft asymmetry (the $\epsilon^3 v^{(3)}$ flow)")
     for ax in axes:

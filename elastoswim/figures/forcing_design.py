@@ -6,13 +6,13 @@ Panels: initial and optimised f(t); the stroke L(t) of one ODE cycle; Ubar again
 
 from __future__ import annotations
 
-from ._common import run_as_program, parse_args, save
-
 import jax.numpy as jnp
 import matplotlib.pyplot as plt
 import numpy as np
 
 import elastoswim as es
+
+from ._common import parse_args, run_as_program, save
 
 EPS, L, NU, K = 0.1, 10.0, 10.0, 16
 COLOURS = {"paper": "C3", "consistent": "C0"}
@@ -34,8 +34,12 @@ def main(argv=None) -> None:
         axes[0].plot(t, result.params.forcing(t), color=colour, label=f"{variant}: optimised")
         trajectory = es.simulate(result.params, config.replace(saves_per_cycle=128))
         axes[1].plot(trajectory.ts, trajectory.separation, color=colour, label=variant)
-        axes[2].plot(np.arange(1, steps + 1), np.asarray(result.history["objective"]) / u0, color=colour,
-                     label=f"{variant} (bound {'8/3' if variant == 'paper' else '2'})")
+        axes[2].plot(
+            np.arange(1, steps + 1),
+            np.asarray(result.history["objective"]) / u0,
+            color=colour,
+            label=f"{variant} (bound {'8/3' if variant == 'paper' else '2'})",
+        )
     sinusoid = es.simulate(start, es.SwimmerConfig(saves_per_cycle=128))
     axes[1].plot(sinusoid.ts, sinusoid.separation, color="0.5", ls="--", label="sinusoid")
     axes[0].set(xlabel="t", ylabel="f(t)", title="forcing")

@@ -31,15 +31,34 @@ def main(argv=None) -> None:
     colours = plt.cm.viridis(np.linspace(0.1, 0.85, len(comparison.eps)))
     for j, (e, colour) in enumerate(zip(comparison.eps, colours, strict=True)):
         full, error = comparison.full[order, j], comparison.error[order, j]
-        left.errorbar(L[order], full * L[order] ** 2 / e, yerr=error * L[order] ** 2 / e, fmt="o", color=colour,
-                      ms=4, capsize=2, label=rf"full solution, $\epsilon$ = {e:g}")
-        left.plot(L[order], comparison.models[("consistent", "quadrature")][order, j] * L[order] ** 2 / e, "-",
-                  color=colour, lw=1)
+        left.errorbar(
+            L[order],
+            full * L[order] ** 2 / e,
+            yerr=error * L[order] ** 2 / e,
+            fmt="o",
+            color=colour,
+            ms=4,
+            capsize=2,
+            label=rf"full solution, $\epsilon$ = {e:g}",
+        )
+        left.plot(
+            L[order],
+            comparison.models[("consistent", "quadrature")][order, j] * L[order] ** 2 / e,
+            "-",
+            color=colour,
+            lw=1,
+        )
         for variant, colour_v in STYLE.items():
             for method, style in (("quadrature", "-o"), ("closed", "--")):
-                right.semilogx(L[order], np.abs(comparison.relative(variant, method)[order, j]), style, ms=3,
-                               color=colour_v, alpha=0.35 + 0.65 * j / max(len(comparison.eps) - 1, 1),
-                               label=f"{variant}: {method}" if j == len(comparison.eps) - 1 else None)
+                right.semilogx(
+                    L[order],
+                    np.abs(comparison.relative(variant, method)[order, j]),
+                    style,
+                    ms=3,
+                    color=colour_v,
+                    alpha=0.35 + 0.65 * j / max(len(comparison.eps) - 1, 1),
+                    label=f"{variant}: {method}" if j == len(comparison.eps) - 1 else None,
+                )
     left.axhline(3 / 16, color="k", ls="--", lw=0.8, label="consistent, closed: 3/16")
     left.set_xscale("log")
     left.set_xlabel("L")
@@ -48,8 +67,13 @@ def main(argv=None) -> None:
     left.legend(fontsize=7)
     for i in order[:: max(len(order) // 3, 1)]:
         finite = np.isfinite(comparison.full[i])
-        middle.loglog(comparison.eps[finite], comparison.full[i, finite] * L[i] ** 2 / comparison.eps[finite] ** 3,
-                      "o-", ms=4, label=f"full solution, L = {L[i]:g}")
+        middle.loglog(
+            comparison.eps[finite],
+            comparison.full[i, finite] * L[i] ** 2 / comparison.eps[finite] ** 3,
+            "o-",
+            ms=4,
+            label=f"full solution, L = {L[i]:g}",
+        )
     middle.axhline(24993 / 136192, color=STYLE["paper"], lw=1.5, label="paper: 24993/136192")
     middle.set_xlabel(r"$\epsilon$")
     middle.set_ylabel(r"$\bar U L^2/\epsilon^3$")

@@ -6,12 +6,12 @@ beside the stroke; the lower panel shows it directly against the closed-form ``U
 
 from __future__ import annotations
 
-from ._common import run_as_program, parse_args, save
-
 import matplotlib.pyplot as plt
 import numpy as np
 
 import elastoswim as es
+
+from ._common import parse_args, run_as_program, save
 
 EPS, L, NU = 0.1, 10.0, 2.0
 
@@ -36,7 +36,9 @@ def main(argv=None) -> None:
     axes[1].set_ylabel("separation $L(t)$")
     axes[2].plot(t, midpoint, color="k", label="midpoint displacement (ODE)")
     axes[2].plot(t, closed * t, "--", color="C3", label=rf"closed form $\bar U t$, $\bar U$ = {closed:.3e}")
-    axes[2].plot(t[::64], midpoint[::64], "o", color="k", ms=4, label=rf"end of each cycle: ODE $\bar U$ = {ode:.3e}")
+    axes[2].plot(
+        t[::64], midpoint[::64], "o", color="k", ms=4, label=rf"end of each cycle: ODE $\bar U$ = {ode:.3e}"
+    )
     axes[2].set_ylabel("midpoint drift")
     axes[2].set_xlabel(r"time $t$ ($R_0/U_{ch}$)")
     axes[2].legend(fontsize=8)

@@ -6,13 +6,13 @@ strain); points: the ODE over one cycle (finite stroke, force actuation), nu = 2
 
 from __future__ import annotations
 
-from ._common import run_as_program, mean_velocity_batch, parse_args, save
-
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.ticker import NullFormatter
 
 import elastoswim as es
+
+from ._common import mean_velocity_batch, parse_args, run_as_program, save
 
 NU = 20.0
 STYLE = {"paper": "C3", "consistent": "C0"}

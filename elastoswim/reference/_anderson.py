@@ -20,8 +20,8 @@ class Anderson:
         residual = gx - x
         if self._last is not None:
             last_gx, last_residual = self._last
-            self._dG = [*self._dG, gx - last_gx][-self.memory:]
-            self._dF = [*self._dF, residual - last_residual][-self.memory:]
+            self._dG = [*self._dG, gx - last_gx][-self.memory :]
+            self._dF = [*self._dF, residual - last_residual][-self.memory :]
         self._last = (gx, residual)
         if not self._dF or self.memory == 0:
             return gx

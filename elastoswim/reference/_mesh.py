@@ -96,8 +96,9 @@ def build(L: float | None, resolution: float, r_out: float, growth: float = 1.1)
     z_B = 0.0 if L is None else float(L)
     z_mid = 0.0 if L is None else 0.5 * z_B
     if gmsh.isInitialized():
-        raise RuntimeError("gmsh is initialised elsewhere in this process; reference meshing needs its own "
-                           "session")
+        raise RuntimeError(
+            "gmsh is initialised elsewhere in this process; reference meshing needs its own session"
+        )
     gmsh.initialize(interruptible=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
@@ -110,16 +111,24 @@ def build(L: float | None, resolution: float, r_out: float, growth: float = 1.1)
         top = geo.addPoint(0.0, z_mid + r_out, 0.0, size)
         outer_centre = geo.addPoint(0.0, z_mid, 0.0, size)
         outer_equator = geo.addPoint(r_out, z_mid, 0.0, size)
-        outer = [geo.addCircleArc(top, outer_centre, outer_equator),
-                 geo.addCircleArc(outer_equator, outer_centre, bottom)]
+        outer = [
+            geo.addCircleArc(top, outer_centre, outer_equator),
+            geo.addCircleArc(outer_equator, outer_centre, bottom),
+        ]
         if L is None:
             # Counterclockwise in (r, z): up the axis to B, around B, up the axis, back along the outer arc.
             fluid_loop = [geo.addLine(bottom, south_B), *arcs_B, geo.addLine(north_B, top), *outer]
         else:
             south_A, north_A, _, arcs_A = _sphere_arcs(geo, 0.0, size)
             sphere_arcs += arcs_A
-            fluid_loop = [geo.addLine(bottom, south_A), *arcs_A, geo.addLine(north_A, south_B), *arcs_B,
-                          geo.addLine(north_B, top), *outer]
+            fluid_loop = [
+                geo.addLine(bottom, south_A),
+                *arcs_A,
+                geo.addLine(north_A, south_B),
+                *arcs_B,
+                geo.addLine(north_B, top),
+                *outer,
+            ]
         # The fluid loop runs along each sphere south to north; B's disk closes down its axis.
         fluid = geo.addPlaneSurface([geo.addCurveLoop(fluid_loop)])
         solid_loop = [*arcs_B, geo.addLine(north_B, centre_B), geo.addLine(centre_B, south_B)]
@@ -144,5 +153,11 @@ def build(L: float | None, resolution: float, r_out: float, growth: float = 1.1)
     finally:
         gmsh.finalize()
     spheres = {"B": z_B} if L is None else {"A": 0.0, "B": z_B}
-    return Meshes(fluid=_boundaries(fluid_mesh, spheres), solid=_boundaries(solid_mesh, {"surface": z_B}),
-                  z_A=None if L is None else 0.0, z_B=z_B, r_out=float(r_out), resolution=float(resolution))
+    return Meshes(
+        fluid=_boundaries(fluid_mesh, spheres),
+        solid=_boundaries(solid_mesh, {"surface": z_B}),
+        z_A=None if L is None else 0.0,
+        z_B=z_B,
+        r_out=float(r_out),
+        resolution=float(resolution),
+    )

@@ -67,15 +67,25 @@ class OddFit:
         s, values = np.asarray(s, dtype=np.float64), np.asarray(values, dtype=np.float64)
         design = s[:, None] ** (2 * np.arange(terms) + 1)
         coefficients = np.linalg.lstsq(design, values, rcond=None)[0]
-        return cls(L=L, coefficients=coefficients, s=s, values=values,
-                   residual=float(np.abs(design @ coefficients - values).max()), seconds=seconds)
+        return cls(
+            L=L,
+            coefficients=coefficients,
+            s=s,
+            values=values,
+            residual=float(np.abs(design @ coefficients - values).max()),
+            seconds=seconds,
+        )
 
     def mean_velocity(self, eps) -> float:
         """Cycle mean for ``f = sin(phi)``: ``sum_k c_(2k+1) eps^(2k+1) <sin^(2k+2)>``,
         ``<sin^(2n)> = binom(2n, n) / 4^n``."""
         eps = check_eps(eps)
-        return float(sum(c * eps ** (2 * k + 1) * math.comb(2 * k + 2, k + 1) / 4 ** (k + 1)
-                         for k, c in enumerate(self.coefficients)))
+        return float(
+            sum(
+                c * eps ** (2 * k + 1) * math.comb(2 * k + 2, k + 1) / 4 ** (k + 1)
+                for k, c in enumerate(self.coefficients)
+            )
+        )
 
 
 @dataclass(frozen=True)
@@ -107,13 +117,15 @@ def even_part(eps, L, f, *, model: PairModel | None = None, tol: float = 1e-8, *
     return EvenPart(0.5 * (plus.U_mid + minus.U_mid), plus, minus, plus.seconds + minus.seconds)
 
 
-def mean_velocity(eps, L, *, points: int = 2, model: PairModel | None = None, tol: float = 1e-8,
-                  **options) -> MeanVelocity:
+def mean_velocity(
+    eps, L, *, points: int = 2, model: PairModel | None = None, tol: float = 1e-8, **options
+) -> MeanVelocity:
     """Cycle mean of ``U_mid`` for ``f = sin(phi)`` at fixed L: trapezoidal rule in the phase with
     ``points`` nodes in (0, pi/2] (``2 points`` solves), error estimate from the ``points/2`` rule."""
     if isinstance(points, bool) or not isinstance(points, int) or points < 2 or points % 2:
-        raise ValueError(f"points must be an even int >= 2 (the estimate uses every other node), "
-                         f"got {points!r}")
+        raise ValueError(
+            f"points must be an even int >= 2 (the estimate uses every other node), got {points!r}"
+        )
     eps = check_eps(eps)
     model = _model(L, model, options)
     start = time.perf_counter()
@@ -124,12 +136,18 @@ def mean_velocity(eps, L, *, points: int = 2, model: PairModel | None = None, to
         return (np.sum(v[:-1]) + 0.5 * v[-1]) / v.size
 
     value = trapezoid(values)
-    return MeanVelocity(value=float(value), estimate=float(abs(value - trapezoid(values[1::2]))),
-                        phases=phases, even_parts=values, seconds=time.perf_counter() - start)
+    return MeanVelocity(
+        value=float(value),
+        estimate=float(abs(value - trapezoid(values[1::2]))),
+        phases=phases,
+        even_parts=values,
+        seconds=time.perf_counter() - start,
+    )
 
 
-def fit_odd_part(L, s, *, terms: int = 2, model: PairModel | None = None, tol: float = 1e-8,
-                 **options) -> OddFit:
+def fit_odd_part(
+    L, s, *, terms: int = 2, model: PairModel | None = None, tol: float = 1e-8, **options
+) -> OddFit:
     """Solve at ``eps = s_k``, ``f = +-1`` for each ``s_k > 0`` (one base mesh) and fit ``Uhat_odd(s) =
     U_even(f = 1, eps = s)`` by ``terms`` odd powers ``c1 s + c3 s^3 + ...`` (least squares)."""
     s = np.asarray(s, dtype=np.float64)

@@ -39,8 +39,9 @@ def _viscous(v, w, x):
     r = x.x[0]
     dv, dw = v.grad, w.grad
     # 2 D(v):D(w) r, written out: sym_grad/ddot build temporaries and cost twice as much.
-    meridian = (2.0 * (dv[0][0] * dw[0][0] + dv[1][1] * dw[1][1])
-                + (dv[0][1] + dv[1][0]) * (dw[0][1] + dw[1][0]))
+    meridian = 2.0 * (dv[0][0] * dw[0][0] + dv[1][1] * dw[1][1]) + (dv[0][1] + dv[1][0]) * (
+        dw[0][1] + dw[1][0]
+    )
     return meridian * r + 2.0 * v[0] * w[0] / r
 
 
@@ -86,8 +87,18 @@ def _gmres(system, rhs: np.ndarray, lu, rtol: float, start: np.ndarray) -> tuple
         steps[0] += 1
 
     preconditioner = LinearOperator(system.shape, matvec=lu.solve, dtype=np.float64)
-    x, info = gmres(system, rhs, x0=start, rtol=rtol, atol=0.0, restart=60, maxiter=5,
-                    M=preconditioner, callback=count, callback_type="pr_norm")
+    x, info = gmres(
+        system,
+        rhs,
+        x0=start,
+        rtol=rtol,
+        atol=0.0,
+        restart=60,
+        maxiter=5,
+        M=preconditioner,
+        callback=count,
+        callback_type="pr_norm",
+    )
     if info != 0:
         residual = np.linalg.norm(system @ x - rhs) / np.linalg.norm(rhs)
         raise ConvergenceError("GMRES of the moved-mesh Stokes system stalled", float(residual))
@@ -101,13 +112,17 @@ class Stokes:
     ``refactor_after`` steps the new matrix is factorised for the next call. Along a fixed-point iteration
     the meshes converge, so most calls cost an assembly and a few triangular solves."""
 
-    def __init__(self, mesh: MeshTri2, bodies: tuple[str, ...], *, rtol: float = 1e-13,
-                 refactor_after: int = 6):
+    def __init__(
+        self, mesh: MeshTri2, bodies: tuple[str, ...], *, rtol: float = 1e-13, refactor_after: int = 6
+    ):
         self.bodies, self.rtol, self.refactor_after = tuple(bodies), rtol, refactor_after
         self.body_nodes = {name: boundary_nodes(mesh, name) for name in bodies}
         n_nodes = mesh.doflocs.shape[1]
-        held_r = np.unique(np.concatenate([boundary_nodes(mesh, "axis"), boundary_nodes(mesh, "outer"),
-                                           *self.body_nodes.values()]))
+        held_r = np.unique(
+            np.concatenate(
+                [boundary_nodes(mesh, "axis"), boundary_nodes(mesh, "outer"), *self.body_nodes.values()]
+            )
+        )
         held_z = np.unique(np.concatenate([boundary_nodes(mesh, "outer"), *self.body_nodes.values()]))
         # Pressure is fixed up to a constant by the all-Dirichlet velocity: pin it at one outer vertex.
         pinned = 2 * n_nodes + mesh.facets[0, mesh.boundaries["outer"][0]]
@@ -133,15 +148,20 @@ class Stokes:
             system = K[self.free][:, self.free]
             for j in range(len(self.bodies)):
                 # The last solution (a nearby mesh: the previous fixed-point iterate) is the best start.
-                solution[self.free, j], count = _gmres(system, rhs[:, j], self._lu, self.rtol,
-                                                       self._last[:, j])
+                solution[self.free, j], count = _gmres(
+                    system, rhs[:, j], self._lu, self.rtol, self._last[:, j]
+                )
                 steps += count
             if steps > self.refactor_after * len(self.bodies):
                 self._lu = splu(system.tocsc())
         self._last = solution[self.free]
         reaction = K @ solution  # momentum residual: nonzero only at the Dirichlet rows
-        resistance = np.array([[2.0 * np.pi * reaction[2 * self.body_nodes[i] + 1, j].sum()
-                                for j in range(len(self.bodies))] for i in self.bodies])
+        resistance = np.array(
+            [
+                [2.0 * np.pi * reaction[2 * self.body_nodes[i] + 1, j].sum() for j in range(len(self.bodies))]
+                for i in self.bodies
+            ]
+        )
         surface = self.body_nodes["B"]
         # The fluid pushes on B with -R (R is sigma n with n out of the fluid, i.e. into B). Vector dof of
         # component c at node i: 2 i + c (skfem's ElementVector interleaves the components).

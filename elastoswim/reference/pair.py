@@ -99,8 +99,9 @@ class PairModel:
     even part. ``resolution``: element size on the spheres (R0); ``r_out``: outer radius (R0); ``growth``:
     ratio of successive element layers."""
 
-    def __init__(self, L: float | None, *, resolution: float = 0.1, r_out: float | None = None,
-                 growth: float = 1.1):
+    def __init__(
+        self, L: float | None, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1
+    ):
         self.L = check_separation(L)
         resolution = check_positive("resolution", resolution)
         r_out = default_r_out(self.L) if r_out is None else check_positive("r_out", r_out)
@@ -128,10 +129,12 @@ class PairModel:
         on every boundary (zero on the axis), z on the spheres and the outer circle (the axis slides)."""
         fluid = self.meshes.fluid
         laplacian = _laplace.assemble(Basis(fluid, ElementTriP2())).tocsr()
-        fixed_everywhere = np.unique(np.concatenate([_mesh.boundary_nodes(fluid, name)
-                                                     for name in fluid.boundaries]))
-        fixed_off_axis = np.unique(np.concatenate([_mesh.boundary_nodes(fluid, name)
-                                                   for name in fluid.boundaries if name != "axis"]))
+        fixed_everywhere = np.unique(
+            np.concatenate([_mesh.boundary_nodes(fluid, name) for name in fluid.boundaries])
+        )
+        fixed_off_axis = np.unique(
+            np.concatenate([_mesh.boundary_nodes(fluid, name) for name in fluid.boundaries if name != "axis"])
+        )
         factors = []
         for fixed in (fixed_everywhere, fixed_off_axis):
             free = np.setdiff1d(np.arange(fluid.nvertices + fluid.facets.shape[1]), fixed)
@@ -178,22 +181,41 @@ class PairModel:
             if history[-1] <= tol * size + _ROUND_OFF:
                 break
             if len(history) == max_iterations:
-                raise ConvergenceError(f"fixed point did not converge in {max_iterations} iterations "
-                                       f"(|d| = {size:.3e} R0)", history[-1])
+                raise ConvergenceError(
+                    f"fixed point did not converge in {max_iterations} iterations (|d| = {size:.3e} R0)",
+                    history[-1],
+                )
             surface = accelerate(surface.ravel(), new_surface.ravel()).reshape(surface.shape)
         shape = surface_shape(self.meshes.solid, state.u)
         U_A, U_B = (None, float(U[0])) if self.L is None else (float(U[0]), float(U[1]))
         return PairSolution(
-            eps=eps, L=self.L, f=f, U_A=U_A, U_B=U_B, U_mid=None if U_A is None else 0.5 * (U_A + U_B),
-            shape=shape.coefficients, centroid=shape.centroid - self.meshes.z_B,
+            eps=eps,
+            L=self.L,
+            f=f,
+            U_A=U_A,
+            U_B=U_B,
+            U_mid=None if U_A is None else 0.5 * (U_A + U_B),
+            shape=shape.coefficients,
+            centroid=shape.centroid - self.meshes.z_B,
             volume_change=shape.volume / (2.0 * np.pi * solid.volume) - 1.0,
             residuals=Residuals(tuple(history), size, state.residual, state.multiplier),
-            dofs=(int(flow.dofs), int(solid.dofs)), seconds=time.perf_counter() - start,
-            iterations=len(history))
+            dofs=(int(flow.dofs), int(solid.dofs)),
+            seconds=time.perf_counter() - start,
+            iterations=len(history),
+        )
 
 
-def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1,
-               tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
+def solve_pair(
+    eps,
+    L,
+    f,
+    *,
+    resolution: float = 0.1,
+    r_out: float | None = None,
+    growth: float = 1.1,
+    tol: float = 1e-8,
+    max_iterations: int = 60,
+) -> PairSolution:
     """Rigid A at z = 0 and elastic B with its centroid at z = L, forces ``f_A = f``, ``f_B = -f``: see
     ``PairModel`` for the discretisation and ``PairModel.solve`` for the iteration."""
     if L is None:
@@ -203,8 +225,16 @@ def solve_pair(eps, L, f, *, resolution: float = 0.1, r_out: float | None = None
     return model.solve(eps, f, tol=tol, max_iterations=max_iterations)
 
 
-def solve_single(eps, f_B, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1,
-                 tol: float = 1e-8, max_iterations: int = 60) -> PairSolution:
+def solve_single(
+    eps,
+    f_B,
+    *,
+    resolution: float = 0.1,
+    r_out: float | None = None,
+    growth: float = 1.1,
+    tol: float = 1e-8,
+    max_iterations: int = 60,
+) -> PairSolution:
     """B alone under the force ``f_B`` (``U_A``, ``U_mid`` are ``None``; ``U_B`` its velocity). The outer
     circle slows a translating body by ``9/(4 r_out)`` relative: compare differences on one mesh."""
     eps, f_B = check_eps(eps), finite("f_B", f_B)  # before meshing

@@ -124,19 +124,28 @@ class Solid:
         """Residual of (momentum, incompressibility, gauge) at the state and load given, and its exact
         tangent (sparse, symmetric; unknowns u, q, multiplier)."""
         fields = {"u": self.displacement.interpolate(u), "q": self.pressure.interpolate(q)}
-        residual = np.concatenate([
-            _stress_power.assemble(self.displacement, **fields) + multiplier * self.gauge - load,
-            -_volume_change.assemble(self.pressure, **fields),
-            [self.gauge @ u],
-        ])
+        residual = np.concatenate(
+            [
+                _stress_power.assemble(self.displacement, **fields) + multiplier * self.gauge - load,
+                -_volume_change.assemble(self.pressure, **fields),
+                [self.gauge @ u],
+            ]
+        )
         K = _stiffness.assemble(self.displacement, **fields)
         C = _pressure_coupling.assemble(self.displacement, self.pressure, **fields)
         g = sp.csr_matrix(self.gauge[:, None])
         tangent = sp.bmat([[K, C.T, g], [C, None, None], [g.T, None, None]], format="csc")
         return residual, tangent
 
-    def solve(self, body_force: float, surface_loads: np.ndarray, start: SolidState | None = None, *,
-              rtol: float = 1e-11, max_iterations: int = 25) -> SolidState:
+    def solve(
+        self,
+        body_force: float,
+        surface_loads: np.ndarray,
+        start: SolidState | None = None,
+        *,
+        rtol: float = 1e-11,
+        max_iterations: int = 25,
+    ) -> SolidState:
         """Newton for the body force ``body_force`` (axial, per reference volume) and nodal forces
         ``surface_loads`` (shape ``(2, m)``: r and z per radian at ``surface_nodes``), from ``start``
         (default: the rest state). Converged when the residual is below ``rtol`` times the load, or the
@@ -150,12 +159,12 @@ class Solid:
         free = self.free
         steps, step_size = 0, np.inf
         while True:
-            residual, tangent = self._residual_and_tangent(x[:self.n_u], x[self.n_u:-1], x[-1], load)
+            residual, tangent = self._residual_and_tangent(x[: self.n_u], x[self.n_u : -1], x[-1], load)
             norm = float(np.abs(residual[free]).max())
             # A step at round-off of the O(1) unknowns also ends Newton: the residual's floor (round-off
             # of O(1) internal forces) can lie above rtol times a tiny load.
             if norm <= rtol * scale or step_size < _ROUND_OFF_STEP:
-                return SolidState(x[:self.n_u].copy(), x[self.n_u:-1].copy(), float(x[-1]), norm, steps)
+                return SolidState(x[: self.n_u].copy(), x[self.n_u : -1].copy(), float(x[-1]), norm, steps)
             if steps == max_iterations:
                 raise ConvergenceError(f"solid Newton did not converge in {max_iterations} steps", norm)
             step = splu(tangent[free][:, free]).solve(-residual[free])

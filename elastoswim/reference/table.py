@@ -17,8 +17,6 @@ import platform
 import time
 from pathlib import Path
 
-import numpy as np
-
 from ._checks import ConvergenceError
 from .pair import PairModel, default_r_out
 
@@ -32,10 +30,17 @@ DEFAULT_PATH = Path(__file__).with_name("table.json")
 
 
 def _record(solution) -> dict:
-    return dict(U_A=solution.U_A, U_B=solution.U_B, shape=[float(a) for a in solution.shape],
-                iterations=solution.iterations, seconds=solution.seconds,
-                fixed_point=solution.residuals.fixed_point[-1], newton=solution.residuals.newton,
-                gauge=solution.residuals.gauge, volume_change=solution.volume_change)
+    return dict(
+        U_A=solution.U_A,
+        U_B=solution.U_B,
+        shape=[float(a) for a in solution.shape],
+        iterations=solution.iterations,
+        seconds=solution.seconds,
+        fixed_point=solution.residuals.fixed_point[-1],
+        newton=solution.residuals.newton,
+        gauge=solution.residuals.gauge,
+        volume_change=solution.volume_change,
+    )
 
 
 def _solves(model: PairModel, loads) -> dict:
@@ -53,8 +58,16 @@ def _solves(model: PairModel, loads) -> dict:
     return out
 
 
-def build(separations=SEPARATIONS, loads=LOADS, error_loads=ERROR_LOADS, fine=FINE, coarse=COARSE,
-          progress=print, path: Path | None = None, resume: bool = False) -> dict:
+def build(
+    separations=SEPARATIONS,
+    loads=LOADS,
+    error_loads=ERROR_LOADS,
+    fine=FINE,
+    coarse=COARSE,
+    progress=print,
+    path: Path | None = None,
+    resume: bool = False,
+) -> dict:
     """Every solve of the table (module docstring), with the meshes' sizes and the wall time; written to
     ``path`` after each separation (a long run that stops keeps what it has done). With ``resume``, the
     separations already in ``path`` (solved with the same loads) are kept and not solved again."""
@@ -62,17 +75,23 @@ def build(separations=SEPARATIONS, loads=LOADS, error_loads=ERROR_LOADS, fine=FI
     entries = []
     if resume and path is not None and path.exists():
         done = json.loads(path.read_text())
-        if done["loads"] != [float(s) for s in loads] or done["error_loads"] != [float(s) for s in error_loads]:
+        if done["loads"] != [float(s) for s in loads] or done["error_loads"] != [
+            float(s) for s in error_loads
+        ]:
             raise ValueError(f"{path} was solved with other loads; rerun without --resume")
         entries = [entry for entry in done["entries"] if entry["resolution"] == fine]
         start -= done["seconds"]
         separations = [L for L in separations if float(L) not in {entry["L"] for entry in entries}]
 
     def table():
-        return dict(description="elastoswim full-order reference: coupled FEM solves (elastoswim/reference/table.py)",
-                    loads=[float(s) for s in loads], error_loads=[float(s) for s in error_loads],
-                    entries=entries, seconds=time.perf_counter() - start,
-                    machine=f"{platform.machine()}, Python {platform.python_version()}")
+        return dict(
+            description="elastoswim full-order reference: coupled FEM solves (elastoswim/reference/table.py)",
+            loads=[float(s) for s in loads],
+            error_loads=[float(s) for s in error_loads],
+            entries=entries,
+            seconds=time.perf_counter() - start,
+            machine=f"{platform.machine()}, Python {platform.python_version()}",
+        )
 
     for L in separations:
         begin = time.perf_counter()
@@ -80,14 +99,18 @@ def build(separations=SEPARATIONS, loads=LOADS, error_loads=ERROR_LOADS, fine=FI
         entry = dict(L=float(L), resolution=fine, r_out=default_r_out(L), solves=_solves(model, loads))
         entry["dofs"] = entry["solves"].pop("dofs")
         errors = {}
-        for name, options in (("coarse", dict(resolution=coarse)),
-                              ("coarse_far", dict(resolution=coarse, r_out=2 * default_r_out(L)))):
+        for name, options in (
+            ("coarse", dict(resolution=coarse)),
+            ("coarse_far", dict(resolution=coarse, r_out=2 * default_r_out(L))),
+        ):
             solves = _solves(PairModel(L, **options), error_loads)
             errors[name] = dict(options, dofs=solves.pop("dofs"), solves=solves)
         entry["errors"] = errors
         entry["seconds"] = time.perf_counter() - begin
         entries.append(entry)
-        progress(f"L = {L:g}: {entry['seconds']:.0f} s ({entry['dofs'][0]} fluid + {entry['dofs'][1]} solid dofs)")
+        progress(
+            f"L = {L:g}: {entry['seconds']:.0f} s ({entry['dofs'][0]} fluid + {entry['dofs'][1]} solid dofs)"
+        )
         if path is not None:
             path.write_text(json.dumps(table(), indent=1))
     return table()
@@ -100,8 +123,15 @@ def main(argv=None) -> None:
     parser.add_argument("--resume", action="store_true", help="keep the separations already in --out")
     args = parser.parse_args(argv)
     if args.quick:
-        table = build(separations=(4.0, 10.0), loads=(0.05, 0.1), error_loads=(0.1,), fine=0.2, coarse=0.4,
-                      path=args.out, resume=args.resume)
+        table = build(
+            separations=(4.0, 10.0),
+            loads=(0.05, 0.1),
+            error_loads=(0.1,),
+            fine=0.2,
+            coarse=0.4,
+            path=args.out,
+            resume=args.resume,
+        )
     else:
         table = build(path=args.out, resume=args.resume)
     print(f"wrote {args.out} in {table['seconds']:.0f} s")
