@@ -88,6 +88,7 @@ nav:
       - Design a forcing: howto/design.md
       - Choose a method: howto/choose-method.md
       - Run on several devices: howto/devices.md
+      - Build a scene of N spheres: howto/scenes.md
   - API reference:
       - api/index.md
       - Parameters and configuration: api/params.md
@@ -101,6 +102,7 @@ nav:
       - Method choice: api/choose.md
       - Full-order table: api/full_order.md
       - Calibrated variant: api/calibrated.md
+      - Scenes: api/scene.md
       - Rigid pair: api/rigid_pair.md
       - Full-order solver: api/reference.md
       - Errors and warnings: api/errors.md

@@ -48,6 +48,12 @@ from .forcing import Sinusoid as Sinusoid
 from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
 from .params import SwimmerConfig as SwimmerConfig
 from .params import SwimmerParams as SwimmerParams
+from .scene import LINK_KINDS as LINK_KINDS
+from .scene import Scene as Scene
+from .scene import SceneParams as SceneParams
+from .scene import Spring as Spring
+from .scene import arm_stroke as arm_stroke
+from .scene import scene_mean_velocity as scene_mean_velocity
 from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
 from .sweep import grid_params as grid_params
@@ -57,6 +63,7 @@ __version__ = "0.1.0"
 VARIANTS = tuple(constants.VARIANTS)  # of the fields; the swimmer has SWIMMER_VARIANTS
 
 __all__ = [
+    "LINK_KINDS",
     "METHODS",
     "SWIMMER_VARIANTS",
     "VARIANTS",
@@ -73,11 +80,15 @@ __all__ = [
     "ModelError",
     "ModelWarning",
     "Periodic",
+    "Scene",
+    "SceneParams",
     "Sinusoid",
+    "Spring",
     "SwimmerConfig",
     "SwimmerParams",
     "Trajectory",
     "__version__",
+    "arm_stroke",
     "aspect_ratio",
     "choose_method",
     "constants",
@@ -96,6 +107,7 @@ __all__ = [
     "mean_velocity_grad",
     "optimise_forcing",
     "rigid_pair",
+    "scene_mean_velocity",
     "simulate",
     "solid_displacement",
     "solid_displacement_term",

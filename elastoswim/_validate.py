@@ -70,7 +70,7 @@ def _dtype(value):
     if hasattr(value, "dtype"):  # arrays carry their dtype (cheap: this runs on every eager call)
         return np.dtype(value.dtype)
     if isinstance(value, (list, tuple)):
-        return np.asarray(value).dtype
+        return jnp.asarray(value).dtype  # a list may hold tracers
     return jnp.result_type(value)  # Python scalars are weak-typed
 
 

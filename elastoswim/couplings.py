@@ -54,17 +54,31 @@ from .constants import (
 from .params import SwimmerConfig
 
 Monomials = dict[tuple[int, int, int], Fraction]
+# ``{(n, a, b, m): c}``: ``sum c eps^n f_A^a f_B^b L^m``, the two spheres' forces apart; the swimmer's
+# tables (``Monomials``) set ``f_A = f``, ``f_B = -f``, and a scene (``elastoswim.scene``) reads them as
+# one sphere's velocity from its own force and its neighbour's.
+PairMonomials = dict[tuple[int, int, int, int], Fraction]
 
 
-def add_terms(table: Monomials, n: int, k: int, laurent: Poly, scale) -> None:
-    """``table += scale eps^n f^k laurent(L)`` in place (``laurent`` a polynomial in r = L alone)."""
+def add_terms(table: PairMonomials, n: int, powers: tuple[int, int], laurent: Poly, scale) -> None:
+    """``table += scale eps^n f_A^a f_B^b laurent(L)`` in place, ``powers = (a, b)`` (``laurent`` a
+    polynomial in r = L alone)."""
+    a, b = powers
     for m, c in laurent.laurent().items():
-        table[(n, k, m)] = table.get((n, k, m), 0) + scale * c
+        table[(n, a, b, m)] = table.get((n, a, b, m), 0) + scale * c
 
 
 def merge(a: Monomials, b: Monomials, scale=1) -> Monomials:
     """``scale (a + b)``, zero terms dropped."""
     out = {key: scale * (a.get(key, 0) + b.get(key, 0)) for key in a.keys() | b.keys()}
+    return {key: c for key, c in out.items() if c}
+
+
+def opposite_forces(table: PairMonomials) -> Monomials:
+    """The swimmer's ``{(n, k, m): c}``: ``f_A = f``, ``f_B = -f`` in ``table``, zero terms dropped."""
+    out: Monomials = {}
+    for (n, a, b, m), c in table.items():
+        out[(n, a + b, m)] = out.get((n, a + b, m), 0) + (-1) ** b * c
     return {key: c for key, c in out.items() if c}
 
 
@@ -85,15 +99,14 @@ def leading(poly: Poly) -> Poly:
     return Poly.in_r({top: laurent[top]})
 
 
-def _b_field_at_a(config: SwimmerConfig, faxen) -> Monomials:
+def _b_field_at_a(config: SwimmerConfig, faxen) -> PairMonomials:
     """A in B's own field of orders 0, 2, 3 (A sits at C = -s in B's frame), ``F_A = 1 + (1/6) Lap``."""
-    on_a: Monomials = {}
+    on_a: PairMonomials = {}
     for n in (0, 2, 3):
         if n <= config.order:
             field = axial_field(config.variant, n, -config.orientation)
-            sign = (-1) ** (n + 1)  # f_B^(n+1)
-            add_terms(on_a, n, n + 1, field.value, sign)
-            add_terms(on_a, n, n + 1, field.laplacian, sign * faxen)
+            add_terms(on_a, n, (0, n + 1), field.value, 1)  # f_B^(n+1)
+            add_terms(on_a, n, (0, n + 1), field.laplacian, faxen)
     return on_a
 
 
@@ -101,9 +114,9 @@ def _a_field_at_b(config: SwimmerConfig, faxen):
     """B in A's rigid field (B sits at C = +s in A's frame) with ``1 + (1/6) Lap``; returns the table and
     the axial field for the corrections of each variant."""
     rigid = axial_field(config.variant, 0, config.orientation)
-    on_b: Monomials = {}
-    add_terms(on_b, 0, 1, rigid.value, 1)
-    add_terms(on_b, 0, 1, rigid.laplacian, faxen)
+    on_b: PairMonomials = {}
+    add_terms(on_b, 0, (1, 0), rigid.value, 1)
+    add_terms(on_b, 0, (1, 0), rigid.laplacian, faxen)
     return on_b, rigid
 
 
@@ -111,7 +124,7 @@ def _paper_couplings(config: SwimmerConfig, faxen):
     on_a = _b_field_at_a(config, faxen)
     on_b, rigid = _a_field_at_b(config, faxen)
     if config.order >= 2 and config.faxen:
-        add_terms(on_b, 2, 3, rigid.laplacian, PAPER.faxen_b2)  # f_A f_B^2 = f^3
+        add_terms(on_b, 2, (1, 2), rigid.laplacian, PAPER.faxen_b2)
     return on_a, on_b
 
 
@@ -128,39 +141,66 @@ def _consistent_couplings(config: SwimmerConfig, faxen):
     )
     if config.order >= 2:
         delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2
-        add_terms(on_b, 2, 3, shape_faxen, delta_self)  # f_A f_B^2 = f^3
+        add_terms(on_b, 2, (1, 2), shape_faxen, delta_self)
     if config.order >= 1 and config.deformation:
         # B's P2 shape is driven by A's strain E_zz at B, which is odd in the direction from A to B:
         # delta_2 = s eps f_A sum_m c_m L^m, so a mirror image (s, f) -> (-s, -f) keeps B's shape.
-        delta = s * Poly.in_r(AMBIENT_SHAPE2)  # per eps f_A
+        # B's own flow reflected by A strains B too: delta_2 += s eps f_B sum_m c_m L^m.
+        shapes = {(1, 0): s * Poly.in_r(AMBIENT_SHAPE2)}  # {powers of (f_A, f_B): delta_2 per eps f}
         if config.reflection:
-            # B's own flow reflected by A strains B too: delta_2 += s eps f_B sum_m c_m L^m, f_B = -f_A.
-            delta = delta - s * Poly.in_r(REFLECTED_SHAPE2)
-        add_terms(on_b, 1, 2, delta, -SHAPE_MODES[2].translation)  # mobility f_B delta/5; f_A f_B = -f^2
-        add_terms(on_b, 1, 2, delta * shape_faxen, 1)  # f_A delta (...); f_A^2 = f^2
+            shapes[(0, 1)] = s * Poly.in_r(REFLECTED_SHAPE2)
         mode = axial_of(SHAPE_MODES[2].velocity_r, SHAPE_MODES[2].velocity_theta, -s)
-        add_terms(on_a, 1, 2, delta * (mode.value + faxen * mode.laplacian), -1)  # f_B delta
+        for (a, b), delta in shapes.items():
+            add_terms(on_b, 1, (a, b + 1), delta, SHAPE_MODES[2].translation)  # mobility f_B delta/5
+            add_terms(on_b, 1, (a + 1, b), delta * shape_faxen, 1)  # its Faxen law in A's flow, f_A
+            add_terms(on_a, 1, (a, b + 1), delta * (mode.value + faxen * mode.laplacian), 1)  # its flow at A
         if config.reflection:
             # B, held force-free in A's strain, answers with a stresslet whose far field r^2 v_r ->
             # (-5/4 + K_2 delta) E_zz (3 C^2 - 1); the rigid part -5/4 is the pair's second reflection
             # (linear in f: no swimming), the K_2 delta part is B's shape seen at A: v_z = -s v_r at
             # r = L, C^2 = 1. Only its leading power is derived (1/L^6; docs/physics.md section 2.5).
-            stresslet = leading(delta) * leading(strain) * Poly.in_r({-2: 2})
-            add_terms(on_a, 1, 2, stresslet, -s * STRAINED_STRESSLET_P2)  # f_A delta E_zz; f_A^2 = f^2
+            stresslet = leading(shapes[(1, 0)]) * leading(strain) * Poly.in_r({-2: 2})
+            add_terms(on_a, 1, (2, 0), stresslet, -s * STRAINED_STRESSLET_P2)  # f_A delta E_zz per f_A
     if config.order >= 3 and config.strain:
         # B's O(eps^3) translation in A's strain, U_B += gamma_3 (eps f_B)^3 E_zz: the response of its
         # prestressed, deformed body; B's own O(eps^3) stresslet at A (in ``on_a``) cancels the part of it
         # that is the frozen shape's translation (reciprocity; docs/physics.md section 2.5).
-        add_terms(on_b, 3, 4, strain, -STRAIN_RESPONSE3)  # f_B^3 f_A = -f^4
+        add_terms(on_b, 3, (1, 3), strain, STRAIN_RESPONSE3)  # f_B^3 E_zz, E_zz per f_A
     return on_a, on_b
+
+
+def _force_parts(config: SwimmerConfig):
+    """``((self_A, couplings_A), (self_B, couplings_B))`` as ``PairMonomials``."""
+    if config.variant not in ("paper", "consistent"):
+        raise ValueError(f"variant {config.variant!r} has no tables in the two forces apart")
+    coefficients = variant_coefficients(config.variant)
+    faxen = FAXEN_SPHERE if config.faxen else 0
+    self_a: PairMonomials = {(0, 1, 0, 0): Fraction(1)}
+    self_b: PairMonomials = {(0, 0, 1, 0): Fraction(1)}
+    if config.order >= 2:
+        self_b[(2, 0, 3, 0)] = coefficients.velocity2
+    couplings = _paper_couplings if config.variant == "paper" else _consistent_couplings
+    on_a, on_b = couplings(config, faxen)
+    return (self_a, on_a), (self_b, on_b)
+
+
+@cache
+def force_monomials(config: SwimmerConfig) -> tuple[PairMonomials, PairMonomials]:
+    """Exact ``(U_A, U_B)`` of the first-reflection model (variant "paper" or "consistent") as polynomials
+    in eps, the two forces ``f_A``, ``f_B`` apart, and 1/L (``PairMonomials``; no far-field truncation).
+
+    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
+    (module docstring).
+    """
+    return tuple(merge(own, coupling) for own, coupling in _force_parts(config))
 
 
 @cache
 def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
-    """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L.
+    """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L: the
+    ``force_monomials`` at ``f_A = f``, ``f_B = -f``.
 
-    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
-    (module docstring). ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
+    ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
     Variant "calibrated": the consistent tables plus the fitted float monomials of ``elastoswim.calibrated``.
     """
     if config.variant == "calibrated":
@@ -169,17 +209,58 @@ def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
         table_a, table_b = velocity_monomials(config.replace(variant="consistent"))
         fit_a, fit_b = calibrated_corrections(config.orientation)
         return merge(table_a, fit_a), merge(table_b, fit_b)
-    coefficients = variant_coefficients(config.variant)
-    faxen = FAXEN_SPHERE if config.faxen else 0
-    self_a: Monomials = {(0, 1, 0): Fraction(1)}
-    self_b: Monomials = {(0, 1, 0): Fraction(-1)}
-    if config.order >= 2:
-        self_b[(2, 3, 0)] = -coefficients.velocity2  # f_B^3 = -f^3
-    couplings = _paper_couplings if config.variant == "paper" else _consistent_couplings
-    on_a, on_b = couplings(config, faxen)
+    (self_a, on_a), (self_b, on_b) = _force_parts(config)
+    on_a, on_b = opposite_forces(on_a), opposite_forces(on_b)
     if config.far_field:
         on_a, on_b = far_field(on_a, on_b)
-    return merge(self_a, on_a), merge(self_b, on_b)
+    return merge(opposite_forces(self_a), on_a), merge(opposite_forces(self_b), on_b)
+
+
+def _receiver_first(table: PairMonomials, receiver: str) -> PairMonomials:
+    """``{(n, a, b, m): c}`` in the powers of (receiver's, source's) force from (f_A's, f_B's)."""
+    return table if receiver == "A" else {(n, b, a, m): c for (n, a, b, m), c in table.items()}
+
+
+SPHERE_KINDS = ("rigid", "elastic")
+
+
+def _swap(table: PairMonomials) -> PairMonomials:
+    """The same terms with the two forces' roles exchanged, ``(n, a, b, m) -> (n, b, a, m)``."""
+    return {(n, b, a, m): c for (n, a, b, m), c in table.items()}
+
+
+@cache
+def pair_monomials(config: SwimmerConfig, receiver: str, source: str, side: int):
+    """``(forces, rates)``: the velocity a sphere of kind ``receiver`` ("rigid" or "elastic") gets from a
+    sphere of kind ``source`` on the first reflection, ``side = sign(z_receiver - z_source)``, as
+    ``PairMonomials`` ``{(n, a, b, m): c}`` in (the receiver's, the source's) force, or in their rates
+    (sliding), and the centre distance d: the swimmer's couplings read for one ordered pair (a scene sums
+    them over pairs). Two elastic spheres are not derived (``ValueError``)."""
+    if receiver not in SPHERE_KINDS or source not in SPHERE_KINDS or side not in (1, -1):
+        raise ValueError(
+            f"pair_monomials: kinds in {SPHERE_KINDS} and side +1 or -1, got {receiver, source, side}"
+        )
+    if (receiver, source) == ("elastic", "elastic"):
+        raise ValueError("the coupling of two elastic spheres is not derived (one elastic sphere per scene)")
+    if source == "rigid":  # as B in A's flow (B at +s from A); a rigid B keeps the order-0 coupling only
+        part, swap, model = 1, True, config.replace(orientation=side)
+        if receiver == "rigid":
+            model = model.replace(order=0)
+    else:  # as A in B's flow, A at -s from B
+        part, swap, model = 0, False, config.replace(orientation=-side)
+    (_, forces), (_, rates) = _force_parts(model)[part], _rate_parts(model)[part]
+    if swap:  # (f_B, f_A) -> (receiver, source)
+        forces, rates = (_swap(t) for t in (forces, rates))
+    return forces, rates
+
+
+@cache
+def self_monomials(config: SwimmerConfig, kind: str):
+    """``(forces, rates)``: an isolated sphere's velocity as ``PairMonomials`` in its own force (power a)."""
+    if kind == "rigid":
+        return {(0, 1, 0, 0): Fraction(1)}, {}
+    (forces, _), (rates, _) = _force_parts(config)[1], _rate_parts(config)[1]
+    return _swap(forces), _swap(rates)
 
 
 def velocity_degree(config: SwimmerConfig) -> int:
@@ -201,24 +282,38 @@ def laurent_sum(coefficients, L):
     return sum(float(c) * L**m for m, c in coefficients.items())
 
 
+def _rate_parts(config: SwimmerConfig):
+    """``((self_A, couplings_A), (self_B, couplings_B))`` of the sliding terms, ``PairMonomials`` in the
+    rates ``df_A/dt``, ``df_B/dt`` (each term linear in one of them)."""
+    if config.variant == "paper" or not config.sliding or config.order < 1:
+        return ({}, {}), ({}, {})
+    b1 = CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), 0)  # u_theta^(1)/sin at r = 1: 1/2
+    squirmer = axial_of(SQUIRMER_VR, SQUIRMER_VTH, -config.orientation)
+    on_a: PairMonomials = {}
+    add_terms(on_a, 1, (0, 1), squirmer.value, b1)  # B's squirming flow at A, driven by df_B/dt
+    add_terms(on_a, 1, (0, 1), squirmer.laplacian, b1 * (FAXEN_SPHERE if config.faxen else 0))
+    return ({}, on_a), ({(1, 0, 1, 0): b1 * SQUIRMER_TRANSLATION}, {})
+
+
+@cache
+def rate_force_monomials(config: SwimmerConfig) -> tuple[PairMonomials, PairMonomials]:
+    """The sliding-surface terms ``(U_A, U_B)`` in the two rates apart (``force_monomials``' layout)."""
+    return tuple(merge(own, coupling) for own, coupling in _rate_parts(config))
+
+
 @cache
 def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.
 
     Empty unless variant "consistent" with ``sliding``: B1 = eps (df_B/dt) u_theta^(1)/sin on r = 1.
     """
-    if config.variant == "paper" or not config.sliding or config.order < 1:
-        return {}, {}
     if config.variant == "calibrated":
         return rate_monomials(config.replace(variant="consistent"))
-    b1 = CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), 0)  # u_theta^(1)/sin at r = 1: 1/2
-    squirmer = axial_of(SQUIRMER_VR, SQUIRMER_VTH, -config.orientation)
-    on_a: Monomials = {}
-    add_terms(on_a, 1, 1, squirmer.value, -b1)  # df_B/dt = -df/dt
-    add_terms(on_a, 1, 1, squirmer.laplacian, -b1 * (FAXEN_SPHERE if config.faxen else 0))
+    (self_a, on_a), (self_b, on_b) = _rate_parts(config)
+    on_a, on_b = opposite_forces(on_a), opposite_forces(on_b)
     if config.far_field:
-        (on_a,) = far_field(on_a)
-    return merge(on_a, {}), {(1, 1, 0): -b1 * SQUIRMER_TRANSLATION}
+        on_a, on_b = far_field(on_a, on_b)
+    return merge(opposite_forces(self_a), on_a), merge(opposite_forces(self_b), on_b)
 
 
 def sliding_shift_monomials(config: SwimmerConfig) -> Monomials:

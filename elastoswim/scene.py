@@ -1,0 +1,391 @@
+"""Scenes: N unit spheres on the z axis, each rigid or elastic, joined by N - 1 links.
+
+A ``Scene`` (static) says which spheres are elastic, what each link between neighbours is, and the model
+(``SwimmerConfig``: variant, order, couplings, solver); ``SceneParams`` (a pytree) holds the numbers.
+Sphere i sits behind sphere i + 1; link i joins them with length ``L_i = z_{i+1} - z_i`` and tension
+``t_i`` (force density in the swimmer's units: sphere i gets ``+t_i``, sphere i + 1 gets ``-t_i``, so a
+positive tension pulls the pair together). A link is one of
+
+- ``"force"``: the tension is a prescribed forcing, ``t_i = f_i(t)`` (the swimmer's force actuation);
+- ``"length"``: the length is prescribed, ``L_i(t) = L_i(0) - 2 int_0^t f_i`` (the swimmer's length
+  actuation; ``arm_stroke`` builds ``L_i = l + d cos(nu t + phi)``), the tension solved at each instant;
+- ``"spring"``: a passive spring, ``t_i = k_i (L_i - l_i)`` with stiffness ``k_i > 0`` (units of the
+  swimmer's force density per unit length) and rest length ``l_i``.
+
+Each sphere's velocity is its isolated velocity plus the first reflection of every other sphere's flow,
+summed over the ordered pairs with the swimmer's coupling tables (``couplings.pair_monomials``): a rigid
+pair's is the Rotne-Prager mobility, ``3/(2d) - 1/d^3``; a rigid and an elastic sphere's is the
+two-sphere model's, each pair as if alone (docs/physics.md section 5). Variant "consistent" for any
+scene with at most one elastic sphere; variant "paper" only for its own two spheres (rigid and elastic).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cache
+
+import diffrax
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ._validate import as_real, eps_failure, guard, readable, require_float64
+from .couplings import SPHERE_KINDS, pair_monomials, self_monomials
+from .dynamics import _integrate
+from .forcing import AbstractForcing, Fourier
+from .params import CONTACT, SwimmerConfig
+
+LINK_KINDS = ("force", "length", "spring")
+# Newton steps for the tensions of length links: the residual is linear in them for rigid spheres and
+# a polynomial of degree <= 4 for an elastic one, started from the no-interaction tensions.
+NEWTON_STEPS = 6
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A scene's structure (static, hashable).
+
+    Attributes:
+        spheres: each sphere's kind, "rigid" or "elastic", from the rearmost (smallest z) forward.
+        links: each link's kind ("force", "length" or "spring"), link i joining spheres i and i + 1.
+        model: the couplings and the ODE's settings (``SwimmerConfig``; its ``actuation`` and
+            ``orientation`` are the scene's links and layout, so they keep their defaults).
+    """
+
+    spheres: tuple[str, ...] = ("rigid", "elastic")
+    links: tuple[str, ...] = ("force",)
+    model: SwimmerConfig = field(default_factory=lambda: SwimmerConfig(variant="consistent"))
+
+    def __post_init__(self):
+        spheres, links, model = tuple(self.spheres), tuple(self.links), self.model
+        object.__setattr__(self, "spheres", spheres)
+        object.__setattr__(self, "links", links)
+        checks = {
+            "at least two spheres": len(spheres) >= 2,
+            f"every sphere one of {SPHERE_KINDS}": all(k in SPHERE_KINDS for k in spheres),
+            f"one link per pair of neighbours (N - 1 = {len(spheres) - 1}), each one of {LINK_KINDS}": len(
+                links
+            )
+            == len(spheres) - 1
+            and all(k in LINK_KINDS for k in links),
+            "at least one active link ('force' or 'length'): springs alone do not move": any(
+                k != "spring" for k in links
+            ),
+            "at most one elastic sphere (the coupling of two elastic spheres is not derived)": spheres.count(
+                "elastic"
+            )
+            <= 1,
+            "model must be a SwimmerConfig": isinstance(model, SwimmerConfig),
+        }
+        for message, ok in checks.items():
+            if not ok:
+                raise ValueError(f"Scene: {message}; got spheres={spheres}, links={links}")
+        model_checks = {
+            "variant 'calibrated' is fitted to the two-sphere swimmer alone: use the swimmer": model.variant
+            != "calibrated",
+            "variant 'paper' is the paper's own scene: one rigid and one elastic sphere": model.variant
+            != "paper"
+            or sorted(spheres) == ["elastic", "rigid"],
+            "far_field is not defined for scenes (the swimmer's truncation pairs the two spheres' terms)": not model.far_field,
+            "model.actuation and model.orientation are the scene's links and layout: keep their defaults": model.actuation
+            == "force"
+            and model.orientation == 1,
+        }
+        for message, ok in model_checks.items():
+            if not ok:
+                raise ValueError(f"Scene: {message}")
+
+    @property
+    def size(self) -> int:
+        return len(self.spheres)
+
+    def replace(self, **changes) -> Scene:
+        return replace(self, **changes)
+
+
+class Spring(eqx.Module):
+    """A passive link: tension ``stiffness (L - rest)``; ``stiffness > 0``, ``rest > 2``."""
+
+    stiffness: jax.Array
+    rest: jax.Array
+
+    def __init__(self, stiffness, rest):
+        self.stiffness = as_real(stiffness, "Spring.stiffness")
+        self.rest = as_real(rest, "Spring.rest")
+
+    def failures(self):
+        return [
+            (
+                ~jnp.all((self.stiffness > 0) & jnp.isfinite(self.stiffness)),
+                "a spring's stiffness must be finite and > 0",
+            ),
+            (
+                ~jnp.all((self.rest > CONTACT) & jnp.isfinite(self.rest)),
+                "a spring's rest length must be finite and > 2",
+            ),
+        ]
+
+
+def arm_stroke(nu, amplitude, phase=0.0) -> Fourier:
+    """The profile of a length link ``L(t) = l + amplitude cos(nu t + phase)``: ``f = -(1/2) dL/dt``.
+    The link's length at t = 0 is then ``l + amplitude cos(phase)``."""
+    half = 0.5 * as_real(amplitude, "arm_stroke.amplitude") * as_real(nu, "arm_stroke.nu")
+    phase = as_real(phase, "arm_stroke.phase")
+    return Fourier(nu, (half * jnp.sin(phase))[None], (half * jnp.cos(phase))[None])
+
+
+class SceneParams(eqx.Module):
+    """A scene's numbers: ``eps``; ``lengths`` (N - 1,), each link's length at t = 0 (centre to centre,
+    units of R0); ``drives``, one per link: an ``AbstractForcing`` for a force or length link (all of one
+    frequency), a ``Spring`` for a spring."""
+
+    eps: jax.Array
+    lengths: jax.Array
+    drives: tuple
+
+    def __init__(self, eps, lengths, drives):
+        self.eps = as_real(eps, "SceneParams.eps")
+        self.lengths = as_real(lengths, "SceneParams.lengths")
+        self.drives = tuple(drives)
+        if self.lengths.ndim != 1 or self.lengths.shape[0] != len(self.drives):
+            raise ValueError(
+                f"SceneParams: lengths must have shape (N - 1,) = ({len(self.drives)},), one per drive; "
+                f"got {self.lengths.shape}"
+            )
+
+    def forcings(self) -> list[AbstractForcing]:
+        return [d for d in self.drives if isinstance(d, AbstractForcing)]
+
+    @property
+    def period(self):
+        return self.forcings()[0].period
+
+    def failures(self):
+        nus = [f.nu for f in self.forcings()]
+        return [
+            eps_failure(self.eps),
+            (
+                ~jnp.all((self.lengths > CONTACT) & jnp.isfinite(self.lengths)),
+                "every link length must be finite and > 2: spheres of radius 1 overlap at L <= 2",
+            ),
+            (
+                ~jnp.all(jnp.stack([jnp.all(nu == nus[0]) for nu in nus])),
+                "every forcing of a scene must have the same frequency nu (one period for the cycle mean)",
+            ),
+            *(failure for drive in self.drives for failure in drive.failures()),
+        ]
+
+
+def _check(params: SceneParams, scene: Scene) -> None:
+    """The drives match the links (types are structure: checked eagerly)."""
+    if len(params.drives) != len(scene.links):
+        raise ValueError(f"SceneParams has {len(params.drives)} drives for {len(scene.links)} links")
+    for i, (kind, drive) in enumerate(zip(scene.links, params.drives, strict=True)):
+        wanted = Spring if kind == "spring" else AbstractForcing
+        if not isinstance(drive, wanted):
+            raise TypeError(
+                f"link {i} is a {kind!r} link: its drive must be a {wanted.__name__}, got {type(drive).__name__}"
+            )
+
+
+class _Table:
+    """A ``PairMonomials`` table for evaluation (static: host arrays): row j is the monomial
+    ``eps^n own^a other^b`` (``exponents`` (J, 3)) times a polynomial in 1/d, ``sum_k C[j, k] d^-k``
+    (``coefficients`` (J, K); every coupling decays, m <= 0)."""
+
+    def __init__(self, table):
+        rows = sorted({key[:3] for key in table})
+        depth = 1 - min(key[3] for key in table)
+        assert max(key[3] for key in table) <= 0, "a coupling that grows with distance"
+        self.exponents = np.array(rows, dtype=int)
+        self.coefficients = np.zeros((len(rows), depth))
+        for (n, a, b, m), c in table.items():
+            self.coefficients[rows.index((n, a, b)), -m] += float(c)
+
+    def __call__(self, own, other, inverse_distance, eps):
+        """``(P,)`` values at P pairs (``own``, ``other``, ``inverse_distance`` (P,); ``eps`` scalar)."""
+        n, a, b = (self.exponents[:, i] for i in range(3))
+        monomial = (
+            _powers(eps, n.max() + 1)[None, n]
+            * _powers(own, a.max() + 1)[:, a]
+            * _powers(other, b.max() + 1)[:, b]
+        )
+        in_distance = _powers(inverse_distance, self.coefficients.shape[1]) @ jnp.asarray(
+            self.coefficients.T, eps.dtype
+        )
+        return jnp.sum(monomial * in_distance, axis=-1)
+
+
+def _powers(x, count: int):
+    """``(..., count)``: ``1, x, ..., x^(count - 1)`` by products (so derivatives at x = 0 stay finite)."""
+    x = jnp.asarray(x)
+    factors = jnp.concatenate(
+        [jnp.ones((*x.shape, 1), x.dtype), jnp.broadcast_to(x[..., None], (*x.shape, count - 1))], axis=-1
+    )
+    return jnp.cumprod(factors, axis=-1)
+
+
+@cache
+def _pair_groups(scene: Scene):
+    """``[(receivers, sources, forces, rates)]``: the ordered pairs grouped by (kinds, side), index arrays
+    beside their dense tables, so each group is evaluated at once over its pairs."""
+    groups: dict = {}
+    for i, kind_i in enumerate(scene.spheres):
+        for j, kind_j in enumerate(scene.spheres):
+            if i != j:
+                groups.setdefault((kind_i, kind_j, 1 if i > j else -1), []).append((i, j))
+    out = []
+    for (receiver, source, side), pairs in sorted(groups.items()):
+        forces, rates = pair_monomials(scene.model, receiver, source, side)
+        index = np.array(pairs)
+        out.append((index[:, 0], index[:, 1], _Table(forces), _Table(rates) if rates else None))
+    return out
+
+
+@cache
+def _self_groups(scene: Scene):
+    """``[(members, forces, rates)]``: each kind's spheres beside its isolated-velocity tables."""
+    out = []
+    for kind in SPHERE_KINDS:
+        members = np.array([i for i, k in enumerate(scene.spheres) if k == kind], dtype=int)
+        if members.size:
+            forces, rates = self_monomials(scene.model, kind)
+            out.append((members, _Table(forces), _Table(rates) if rates else None))
+    return out
+
+
+def sphere_forces(tensions):
+    """(N,) net force density on each sphere from the (N - 1,) link tensions."""
+    zero = jnp.zeros(1, tensions.dtype)
+    return jnp.concatenate([tensions, zero]) - jnp.concatenate([zero, tensions])
+
+
+def positions(lengths):
+    """(N,) positions with the rearmost sphere at 0."""
+    return jnp.concatenate([jnp.zeros(1, lengths.dtype), jnp.cumsum(lengths)])
+
+
+def velocities(tensions, lengths, eps, scene: Scene, rates=None):
+    """(N,) axial velocities (units of U_ch) from the link tensions (N - 1,) and lengths (N - 1,), and
+    the tensions' time derivatives ``rates`` (sliding; None: zero)."""
+    forces, z = sphere_forces(tensions), positions(lengths)
+    force_rates = None if rates is None else sphere_forces(rates)
+    u = jnp.zeros_like(z)
+    for members, table, rate_table in _self_groups(scene):
+        ones = jnp.ones(members.size, z.dtype)
+        value = table(forces[members], ones, ones, eps)
+        if force_rates is not None and rate_table is not None:
+            value = value + rate_table(force_rates[members], ones, ones, eps)
+        u = u.at[members].add(value)
+    for receivers, sources, table, rate_table in _pair_groups(scene):
+        inverse = 1 / jnp.abs(z[receivers] - z[sources])
+        value = table(forces[receivers], forces[sources], inverse, eps)
+        if force_rates is not None and rate_table is not None:
+            value = value + rate_table(force_rates[receivers], force_rates[sources], inverse, eps)
+        u = u.at[receivers].add(value)
+    return u
+
+
+def _length_links(scene: Scene) -> np.ndarray:
+    return np.array([kind == "length" for kind in scene.links])
+
+
+def _link_lengths(t, state_lengths, params: SceneParams, scene: Scene):
+    """(N - 1,) lengths at time t: prescribed for length links, the state's for the others."""
+    prescribed = [
+        params.lengths[i] - 2 * drive.integral(t) if kind == "length" else state_lengths[i]
+        for i, (kind, drive) in enumerate(zip(scene.links, params.drives, strict=True))
+    ]
+    return jnp.stack(prescribed)
+
+
+def tensions(t, lengths, params: SceneParams, scene: Scene):
+    """(N - 1,) link tensions at time t and lengths: prescribed, spring, and (length links) solved so
+    each length link's rate is ``-2 f_i(t)`` (without the sliding term)."""
+    known = []
+    for kind, drive, length in zip(scene.links, params.drives, lengths, strict=True):
+        if kind == "force":
+            known.append(drive(t))
+        elif kind == "spring":
+            known.append(drive.stiffness * (length - drive.rest))
+        else:
+            known.append(drive(t))  # the start of Newton: the no-interaction tension
+    known = jnp.stack(known)
+    solved = np.flatnonzero(_length_links(scene))
+    if not solved.size:
+        return known
+    target = jnp.stack([-2 * params.drives[i](t) for i in solved])
+
+    def residual(x):
+        u = velocities(known.at[solved].set(x), lengths, params.eps, scene)
+        return (u[solved + 1] - u[solved]) - target
+
+    def newton(_, x):
+        return x - jnp.linalg.solve(jax.jacfwd(residual)(x), residual(x))
+
+    return known.at[solved].set(jax.lax.fori_loop(0, NEWTON_STEPS, newton, known[solved]))
+
+
+def _rhs(params: SceneParams, scene: Scene):
+    """The ODE in units of the period for ``Y = (centroid, L - L(0))/T``, as the swimmer's."""
+    period, eps = params.period, params.eps
+    sliding = scene.model.variant == "consistent" and scene.model.sliding and "elastic" in scene.spheres
+
+    def tension_at(t, state_lengths):
+        return tensions(t, _link_lengths(t, state_lengths, params, scene), params, scene)
+
+    def rhs(tau, state):
+        t, y = tau * period, state * period
+        state_lengths = params.lengths + y[1:]
+        lengths = _link_lengths(t, state_lengths, params, scene)
+        u = velocities(tension_at(t, state_lengths), lengths, eps, scene)
+        if sliding:
+            # The tensions' rates along the motion without sliding (the swimmer's df/dt), then the
+            # velocities with the sliding terms.
+            link_tension, rates = jax.jvp(tension_at, (t, state_lengths), (jnp.ones_like(t), jnp.diff(u)))
+            u = velocities(link_tension, lengths, eps, scene, rates)
+        # A length link's rate is its prescribed one (the solve meets it without the sliding term), so
+        # the state holds the prescribed stroke and the contact event sees it.
+        prescribed = jnp.stack(
+            [
+                -2 * drive(t) if kind == "length" else 0.0
+                for kind, drive in zip(scene.links, params.drives, strict=True)
+            ]
+        )
+        rate = jnp.where(_length_links(scene), prescribed, jnp.diff(u))
+        return jnp.concatenate([jnp.mean(u)[None], rate])
+
+    return rhs
+
+
+def _validated(params: SceneParams):
+    return eqx.tree_at(lambda p: p.lengths, params, guard(params.lengths, *params.failures()))
+
+
+@readable
+def scene_mean_velocity(params: SceneParams, scene: Scene) -> jax.Array:
+    """Cycle-mean velocity of the scene's centroid (units of U_ch, along e_z) by the ODE over
+    ``scene.model.cycles`` periods. jit-compiled once per scene and shapes; works under ``jax.grad``
+    and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the centroid's)."""
+    _check(params, scene)
+    require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where="scene_mean_velocity")
+    return _scene_mean_velocity(params, scene)
+
+
+@eqx.filter_jit
+def _scene_mean_velocity(params: SceneParams, scene: Scene):
+    params = _validated(params)
+    config = scene.model
+    period = params.period
+    ys = _integrate(
+        _rhs(params, scene),
+        jnp.zeros(scene.size, dtype=params.eps.dtype),
+        lambda state: jnp.min(params.lengths + state[1:] * period),
+        config,
+        diffrax.SaveAt(t1=True),
+    )
+    return guard(ys[-1, 0] / config.cycles, *params.failures())  # Ubar = Y_0(cycles) T / (cycles T)
+
+
+__all__ = ["LINK_KINDS", "Scene", "SceneParams", "Spring", "arm_stroke", "scene_mean_velocity", "velocities"]

@@ -1,0 +1,224 @@
+"""Scenes of N spheres (elastoswim.scene): the two-sphere scene is the swimmer, the rigid three-sphere
+swimmer converges to Golestanian & Ajdari's law, the passive-spring arm to Montino & DeSimone's, the
+scallop theorem for rigid spheres, what one elastic sphere adds, gradients, and bad input."""
+
+from fractions import Fraction
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import elastoswim as es
+from elastoswim.couplings import opposite_forces, pair_monomials, self_monomials, velocity_monomials
+from elastoswim.scene import Scene, SceneParams, Spring, arm_stroke, scene_mean_velocity
+
+NU = 1.0
+RIGID3 = Scene(("rigid",) * 3, ("length", "length"))
+CONSTANT = es.SwimmerConfig(variant="consistent", step="constant", steps_per_cycle=256)
+
+
+def slope(x, y):
+    return np.polyfit(np.log(x), np.log(np.abs(y)), 1)[0]
+
+
+@pytest.mark.parametrize("variant", ["paper", "consistent"])
+@pytest.mark.parametrize("orientation", [1, -1])
+def test_pair_tables_sum_to_the_swimmers_tables(variant, orientation):
+    """Exactly: each sphere's own table plus its pair table at f_A = f, f_B = -f is the swimmer's."""
+    config = es.SwimmerConfig(variant=variant, orientation=orientation)
+    kinds = {"A": "rigid", "B": "elastic"}
+    side = {"A": -orientation, "B": orientation}  # sign(z_receiver - z_source)
+    other = {"A": "B", "B": "A"}
+    swimmer = dict(zip("AB", velocity_monomials(config), strict=True))
+    for sphere in "AB":
+        own, _ = self_monomials(config, kinds[sphere])
+        pair, _ = pair_monomials(config, kinds[sphere], kinds[other[sphere]], side[sphere])
+        # (receiver, source) powers -> (f_A, f_B) powers, then f_A = f, f_B = -f.
+        as_ab = {}
+        for (n, a, _, m), c in own.items():
+            key = (n, a, 0, m) if sphere == "A" else (n, 0, a, m)
+            as_ab[key] = as_ab.get(key, 0) + c
+        for (n, a, b, m), c in pair.items():
+            key = (n, a, b, m) if sphere == "A" else (n, b, a, m)
+            as_ab[key] = as_ab.get(key, 0) + c
+        assert opposite_forces(as_ab) == swimmer[sphere]
+
+
+def test_a_rigid_pair_is_rotne_prager():
+    """Two rigid unit spheres on the first reflection: ``3/(2d) - 1/d^3``, the axial Rotne-Prager mobility."""
+    for side in (1, -1):
+        forces, rates = pair_monomials(es.SwimmerConfig(variant="consistent"), "rigid", "rigid", side)
+        assert forces == {(0, 0, 1, -1): Fraction(3, 2), (0, 0, 1, -3): Fraction(-1)} and rates == {}
+
+
+@pytest.mark.parametrize(
+    "variant,actuation,orientation",
+    [
+        ("paper", "force", 1),
+        ("consistent", "force", 1),
+        ("consistent", "length", 1),
+        ("consistent", "force", -1),
+    ],
+)
+def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):
+    """Same steps (constant), same model: the scene's Ubar is the swimmer's to round-off; the mirrored
+    swimmer is the scene (elastic, rigid) with the tension -f."""
+    config = CONSTANT.replace(variant=variant)
+    swimmer = es.mean_velocity(
+        es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0)),
+        "ode",
+        config.replace(actuation=actuation, orientation=orientation),
+    )
+    spheres = ("rigid", "elastic") if orientation == 1 else ("elastic", "rigid")
+    scene = Scene(spheres, (actuation,), config)
+    got = scene_mean_velocity(SceneParams(0.1, [6.0], [es.Sinusoid(2.0, float(orientation))]), scene)
+    np.testing.assert_allclose(got, swimmer, rtol=1e-12)
+
+
+def _ga(l1, l2, d1, d2, phi1, phi2):
+    """Golestanian & Ajdari (2008), equal spheres of radius a = 1, leading order in a/l and d/l:
+    ``V = (a/6) [1/l1^2 + 1/l2^2 - 1/(l1 + l2)^2] d1 d2 nu sin(phi1 - phi2)`` (towards sphere 3 when
+    arm 1 leads); for equal arms ``(7/24) a d1 d2 nu sin(phi1 - phi2)/l^2``."""
+    return (1 / l1**2 + 1 / l2**2 - 1 / (l1 + l2) ** 2) / 6 * d1 * d2 * NU * np.sin(phi1 - phi2)
+
+
+def _three_sphere(l1, l2, d1, d2, phi1, phi2, scene=RIGID3, eps=0.0):
+    lengths = [l1 + d1 * np.cos(phi1), l2 + d2 * np.cos(phi2)]
+    drives = [arm_stroke(NU, d1, phi1), arm_stroke(NU, d2, phi2)]
+    return float(scene_mean_velocity(SceneParams(eps, lengths, drives), scene))
+
+
+def test_rigid_three_sphere_converges_to_golestanian_ajdari():
+    """The error is ``alpha a/l + beta (d/l)^2``: fitted, each amplitude doubling quadruples the
+    amplitude part, and the small-amplitude limit's error falls as 1/l."""
+    ls, deltas = np.array([20.0, 40.0, 80.0, 160.0]), (0.02, 0.04, 0.08)
+    limit = []
+    for l in ls:
+        error = []
+        for delta in deltas:
+            args = (l, 1.5 * l, delta * l, 0.7 * delta * l, 1.0, 0.2)
+            error.append(_three_sphere(*args) / _ga(*args) - 1)
+        ratio = (error[2] - error[1]) / (error[1] - error[0])
+        assert 3.7 < ratio < 4.3, (l, error)  # (d/l)^2
+        limit.append(error[0] - (error[1] - error[0]) / 3)  # d -> 0
+    assert abs(limit[-1]) < 3e-3
+    assert -1.2 < slope(ls, limit) < -0.8
+
+
+def test_rigid_reciprocal_stroke_does_not_swim_and_one_elastic_sphere_does():
+    """Scallop theorem: arms in phase retrace their path, so three rigid spheres do not move; with the
+    middle or an end sphere elastic the same stroke swims at O(eps) (fitted slope 1)."""
+    args = (10.0, 12.0, 1.0, 1.0, 0.3, 0.3)
+    assert abs(_three_sphere(*args)) < 1e-12
+    model = es.SwimmerConfig(
+        variant="consistent", sliding=False
+    )  # sliding: test_the_two_sphere_scene_is_the_swimmer
+    for spheres in (("rigid", "elastic", "rigid"), ("elastic", "rigid", "rigid")):
+        scene = Scene(spheres, ("length", "length"), model)
+        eps = np.array([0.0125, 0.025, 0.05])
+        ubar = [_three_sphere(*args, scene=scene, eps=e) for e in eps]
+        assert all(abs(u) > 1e-8 for u in ubar)
+        assert 0.95 < slope(eps, ubar) < 1.05
+
+
+def _montino_desimone(l1, l2, d, nu, omega_tau):
+    """Montino & DeSimone (2015), leading order in a/l and d/l: arm 1 ``l1 + d cos(nu t)``, arm 2 a spring
+    relaxing in ``tau = 4 pi mu a/k`` (``2/(3k)`` in these units):
+    ``V = (a/12) [1/l1^2 + 1/l2^2 - 1/(l1 + l2)^2] d^2 nu (nu tau)/(1 + (nu tau)^2)``."""
+    return (1 / l1**2 + 1 / l2**2 - 1 / (l1 + l2) ** 2) / 12 * d**2 * nu * omega_tau / (1 + omega_tau**2)
+
+
+def test_passive_spring_arm_converges_to_montino_desimone():
+    """nu tau from 0.1 to 10; started on the leading-order orbit, 16 cycles; the worst error over the
+    frequencies falls as a/l (fitted)."""
+    nu = 10.0  # tau <= 1: the start's transient dies within the 16 cycles
+    scene = Scene(("rigid",) * 3, ("length", "spring"), es.SwimmerConfig(variant="consistent", cycles=16))
+    ls, worst = np.array([40.0, 80.0, 160.0]), []
+    for l in ls:
+        d, errors = 0.01 * l, []
+        for omega_tau in (0.1, 0.3, 1.0, 3.0, 10.0):
+            tau = omega_tau / nu
+            passive = -(d / 2) * 1j * omega_tau / (1 + 1j * omega_tau)  # complex amplitude of arm 2
+            params = SceneParams(
+                0.0, [l + d, l + passive.real], [arm_stroke(nu, d), Spring(2 / (3 * tau), l)]
+            )
+            expected = _montino_desimone(l, l, d, nu, omega_tau)
+            errors.append(float(scene_mean_velocity(params, scene)) / expected - 1)
+        worst.append(max(abs(e) for e in errors))
+    assert worst[-1] < 0.03
+    assert slope(ls, worst) < -0.8
+
+
+def test_scenes_work_under_jit_and_vmap():
+    """A batch of eps by vmap (inside jit) equals the eager values one by one."""
+    scene = Scene(("rigid", "elastic"), ("force",), CONSTANT)
+
+    def ubar(eps):
+        return scene_mean_velocity(SceneParams(eps, [6.0], [es.Sinusoid(2.0)]), scene)
+
+    eps = jnp.array([0.05, 0.1])
+    batched = jax.jit(jax.vmap(ubar))(eps)
+    np.testing.assert_allclose(batched, [ubar(e) for e in eps], rtol=1e-13)
+
+
+def _scene_ubar(adjoint: str, spheres=("rigid", "rigid", "rigid")):
+    """Ubar as a function of (arm amplitude, arm phase, spring stiffness)."""
+    model = es.SwimmerConfig(variant="consistent", sliding=False, adjoint=adjoint)
+    scene = Scene(spheres, ("length", "spring"), model)
+
+    def ubar(theta):
+        amplitude, phase, stiffness = theta
+        lengths = [8.0 + amplitude * jnp.cos(phase), 8.0]
+        drives = [arm_stroke(2.0, amplitude, phase), Spring(stiffness, 8.0)]
+        return scene_mean_velocity(SceneParams(0.05, lengths, drives), scene)
+
+    return ubar
+
+
+def _check_gradient(ubar, grad):
+    theta, h = jnp.array([0.8, 0.4, 0.5]), 1e-5
+    got = grad(ubar)(theta)
+    for i in range(3):
+        step = jnp.zeros(3).at[i].set(h)
+        fd = (ubar(theta + step) - ubar(theta - step)) / (2 * h)
+        np.testing.assert_allclose(got[i], fd, rtol=1e-5, atol=1e-12)
+
+
+def test_forward_gradients_match_finite_differences():
+    """d Ubar / d(amplitude, phase, stiffness) by jax.jacfwd (adjoint "forward") against central differences."""
+    _check_gradient(_scene_ubar("forward"), jax.jacfwd)
+
+
+@pytest.mark.slow
+def test_reverse_gradients_match_finite_differences():
+    """The same by jax.grad (reverse mode, checkpointed adjoint), with an elastic middle sphere: about 30 s
+    of compilation."""
+    _check_gradient(_scene_ubar("recursive", ("rigid", "elastic", "rigid")), jax.grad)
+
+
+def test_bad_scenes_and_parameters_raise():
+    with pytest.raises(ValueError, match="two elastic spheres"):
+        Scene(("elastic", "rigid", "elastic"), ("force", "force"))
+    with pytest.raises(ValueError, match="one link per pair"):
+        Scene(("rigid", "rigid", "rigid"), ("force",))
+    with pytest.raises(ValueError, match="springs alone"):
+        Scene(("rigid", "rigid"), ("spring",))
+    with pytest.raises(ValueError, match="calibrated"):
+        Scene(model=es.SwimmerConfig(variant="calibrated"))
+    with pytest.raises(ValueError, match="paper"):
+        Scene(("rigid", "rigid", "elastic"), ("force", "force"), es.SwimmerConfig(variant="paper"))
+    scene = Scene(("rigid", "rigid", "rigid"), ("length", "spring"))
+    with pytest.raises(TypeError, match="Spring"):
+        scene_mean_velocity(SceneParams(0.0, [8.0, 8.0], [arm_stroke(1.0, 1.0), arm_stroke(1.0, 1.0)]), scene)
+    with pytest.raises(es.ModelError, match="stiffness"):
+        scene_mean_velocity(SceneParams(0.0, [8.0, 8.0], [arm_stroke(1.0, 1.0), Spring(-1.0, 8.0)]), scene)
+    with pytest.raises(es.ModelError, match="> 2"):
+        scene_mean_velocity(SceneParams(0.0, [1.5, 8.0], [arm_stroke(1.0, 1.0), Spring(1.0, 8.0)]), scene)
+    with pytest.raises(es.ModelError, match="contact"):
+        scene_mean_velocity(SceneParams(0.0, [4.0, 8.0], [arm_stroke(1.0, 3.0), Spring(1.0, 8.0)]), scene)
+    two = Scene(("rigid", "rigid", "rigid"), ("force", "force"))
+    with pytest.raises(es.ModelError, match="same frequency"):
+        scene_mean_velocity(SceneParams(0.0, [8.0, 8.0], [es.Sinusoid(1.0), es.Sinusoid(2.0)]), two)
+    with pytest.raises(es.ModelError, match="eps"):
+        scene_mean_velocity(SceneParams(-0.1, [8.0, 8.0], [es.Sinusoid(1.0), es.Sinusoid(1.0)]), two)
