@@ -222,3 +222,27 @@ def test_bad_scenes_and_parameters_raise():
         scene_mean_velocity(SceneParams(0.0, [8.0, 8.0], [es.Sinusoid(1.0), es.Sinusoid(2.0)]), two)
     with pytest.raises(es.ModelError, match="eps"):
         scene_mean_velocity(SceneParams(-0.1, [8.0, 8.0], [es.Sinusoid(1.0), es.Sinusoid(1.0)]), two)
+
+
+def test_optax_finds_the_quarter_period_phase():
+    """Rigid three-sphere stroke at fixed arm amplitudes (the bound): optax on the phase lag of arm 1
+    reaches Golestanian & Ajdari's optimum, a quarter period (pi/2), from pi/8."""
+    optax = pytest.importorskip("optax")
+    model = es.SwimmerConfig(variant="consistent", adjoint="forward", rtol=1e-8, atol=1e-10)
+    scene = Scene(("rigid",) * 3, ("length", "length"), model)
+
+    def ubar(lag):
+        lengths = jnp.stack([20.0 + jnp.cos(lag), jnp.asarray(21.0)])
+        return scene_mean_velocity(
+            SceneParams(0.0, lengths, [arm_stroke(NU, 1.0, lag), arm_stroke(NU, 1.0)]), scene
+        )
+
+    slope_at = jax.jit(jax.jacfwd(ubar))
+    scale = 1 / float(slope_at(0.0))  # Ubar'(0): the gradient in units of its largest value
+    optimiser = optax.sgd(0.8)  # on the scaled gradient cos(lag): each step shrinks the error 5-fold
+    lag = jnp.asarray(np.pi / 8)
+    state = optimiser.init(lag)
+    for _ in range(25):
+        updates, state = optimiser.update(-scale * slope_at(lag), state)
+        lag = optax.apply_updates(lag, updates)
+    assert abs(float(lag) - np.pi / 2) < 1e-3

@@ -11,6 +11,7 @@ FIGURES = (
     "forcing_design",
     "full_order",
     "mean_velocity_scaling",
+    "scenes",
     "trajectories",
     "variants",
 )

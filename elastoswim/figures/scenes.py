@@ -1,0 +1,90 @@
+"""Three-sphere scenes: a passive spring arm against frequency, and what one elastic sphere adds.
+
+Left: one active arm ``l + d cos(nu t)`` and one passive spring (relaxation time tau), Ubar against
+``nu tau`` (points: the scene's ODE at two separations l) beside Montino & DeSimone's leading-order law
+``(a/12) [2/l^2 - 1/(4 l^2)] d^2 nu (nu tau)/(1 + (nu tau)^2)`` (line), both divided by the law's peak.
+Right: what an elastic sphere (variant "consistent", at the rear or in the middle) adds to three spheres
+with arms ``10 + cos(nu t + phi_i)`` and ``12 + cos(nu t + phi_i)``, against eps: in phase (a reciprocal
+stroke: the rigid spheres do not move, the elastic scene swims at O(eps)) and a quarter period apart
+(the elastic sphere changes Golestanian's Ubar at O(eps)); dotted: slope 1 (docs/physics.md section 5).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import matplotlib.pyplot as plt
+import numpy as np
+
+import elastoswim as es
+
+from ._common import parse_args, run_as_program, save
+
+
+def spring_panel(ax, quick: bool) -> None:
+    nu = 10.0  # tau <= 1: the start's transient dies within the cycles
+    scene = es.Scene(("rigid",) * 3, ("length", "spring"), es.SwimmerConfig(variant="consistent", cycles=16))
+    omega_tau = np.geomspace(0.1, 10.0, 5 if quick else 13)
+    for l, marker in ((20.0, "o"), (80.0, "s")):
+        d = 0.01 * l
+        law = (2 / l**2 - 1 / (2 * l) ** 2) / 12 * d**2 * nu
+
+        def ubar(wt, l=l, d=d):
+            passive = -(d / 2) * wt / (1 + wt**2) * wt  # Re of the lag's complex amplitude at t = 0
+            drives = [es.arm_stroke(nu, d), es.Spring(2 * nu / (3 * wt), l)]
+            return es.scene_mean_velocity(es.SceneParams(0.0, jnp.stack([l + d, l + passive]), drives), scene)
+
+        got = jax.vmap(ubar)(jnp.asarray(omega_tau))
+        ax.semilogx(omega_tau, np.asarray(got) / (law / 2), marker, ms=5, label=f"scene, l = {l:g}")
+    fine = np.geomspace(0.1, 10.0, 200)
+    ax.semilogx(fine, 2 * fine / (1 + fine**2), "k-", lw=1, label="Montino & DeSimone (leading order)")
+    ax.set_xlabel(r"$\nu\tau$")
+    ax.set_ylabel(r"$\bar U$ / its peak")
+    ax.set_title("passive spring arm")
+    ax.legend(fontsize=8)
+
+
+def elastic_panel(ax, quick: bool) -> None:
+    nu = 1.0
+    eps = np.geomspace(0.01, 0.1, 2 if quick else 5)
+    model = es.SwimmerConfig(variant="consistent", sliding=False)
+    rigid = es.Scene(("rigid",) * 3, ("length", "length"), model)
+    for spheres, colour in ((("elastic", "rigid", "rigid"), "C0"), (("rigid", "elastic", "rigid"), "C3")):
+        scene = es.Scene(spheres, ("length", "length"), model)
+        where = "rear" if spheres[0] == "elastic" else "middle"
+        for phases, style, name in (
+            ((0.0, 0.0), "-o", "in phase"),
+            ((np.pi / 2, 0.0), "--s", "quarter period"),
+        ):
+
+            def ubar(e, scene, phases=phases):
+                lengths = jnp.stack(
+                    [base + jnp.cos(phi) for base, phi in zip((10.0, 12.0), phases, strict=True)]
+                )
+                drives = [es.arm_stroke(nu, 1.0, phi) for phi in phases]
+                return es.scene_mean_velocity(es.SceneParams(e, lengths, drives), scene)
+
+            added = jax.vmap(lambda e, scene=scene, ubar=ubar: ubar(e, scene) - ubar(0.0 * e, rigid))(
+                jnp.asarray(eps)
+            )
+            ax.loglog(
+                eps, np.abs(np.asarray(added)), style, color=colour, ms=4, label=f"{where} elastic, {name}"
+            )
+    ax.loglog(eps, 1e-4 * eps / eps[0], "k:", lw=1, label="slope 1")
+    ax.set_xlabel(r"$\varepsilon$")
+    ax.set_ylabel(r"$|\bar U - \bar U_{\rm rigid}|$")
+    ax.set_title("what one elastic sphere adds")
+    ax.legend(fontsize=7)
+
+
+def main(argv=None) -> None:
+    args = parse_args(__doc__.splitlines()[0], argv)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    spring_panel(left, args.quick)
+    elastic_panel(right, args.quick)
+    fig.tight_layout()
+    save(fig, args.out / "scenes.png")
+
+
+if __name__ == "__main__":
+    run_as_program(main)
