@@ -3,7 +3,9 @@
 Each sphere's axial velocity is an exact polynomial in eps, f and 1/L, stored as ``Monomials``
 ``{(n, k, m): c}``, meaning ``sum c eps^n f^k L^m`` with ``f = f_A = -f_B``, built once per configuration
 from the stored fields (``axial``: each field and its Laplacian on the axis) and evaluated in the ODE's
-hot path as a few dozen multiply-adds.
+hot path as a few dozen multiply-adds. The tables are built with the two forces apart
+(``force_monomials``, ``PairMonomials`` in ``f_A`` and ``f_B``) and read at ``f_B = -f_A``; a scene of N
+spheres (``elastoswim.scene``) reads the same tables one ordered pair at a time (``pair_monomials``).
 
 Variant "paper" is the paper's first reflection (section 3), exactly: ``U_A = f_A + F_A[v_B](x_A)`` with
 B's field of orders 0, 2, 3 and ``F_A = 1 + (1/6) Lap``; ``U_B = f_B (1 + U_2 eps^2 f_B^2) + F_B[v_A](x_B)``
