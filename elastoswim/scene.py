@@ -30,11 +30,12 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import as_real, eps_failure, guard, readable, require_float64
+from ._validate import as_real, eps_failure, guard, is_concrete, readable, require_float64, warn_expansion
 from .couplings import SPHERE_KINDS, pair_monomials, self_monomials
 from .dynamics import _integrate
 from .forcing import AbstractForcing, Fourier
 from .params import CONTACT, SwimmerConfig
+from .rigid_pair import warn_first_reflection
 
 LINK_KINDS = ("force", "length", "spring")
 # Newton steps for the tensions of length links: the residual is linear in them for rigid spheres and
@@ -370,7 +371,29 @@ def scene_mean_velocity(params: SceneParams, scene: Scene) -> jax.Array:
     and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the centroid's)."""
     _check(params, scene)
     require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where="scene_mean_velocity")
-    return _scene_mean_velocity(params, scene)
+    ubar = _scene_mean_velocity(params, scene)
+    _warn(params, scene, "scene_mean_velocity")
+    return ubar
+
+
+def _warn(params: SceneParams, scene: Scene, where: str) -> None:
+    """Eager calls only, after the result (an error is never preceded by a warning): the eps expansion at
+    the elastic sphere's peak force (its links' peak tensions; a spring's at its start), and the first
+    reflection between the closest neighbours."""
+    if not is_concrete(params):
+        return
+    if "elastic" in scene.spheres:
+        e = scene.spheres.index("elastic")
+        peak = 0.0
+        for i in (e - 1, e):
+            if 0 <= i < len(scene.links):
+                drive = params.drives[i]
+                if isinstance(drive, Spring):
+                    peak += float(np.max(np.abs(drive.stiffness * (params.lengths[i] - drive.rest))))
+                else:
+                    peak += float(drive.peak())
+        warn_expansion(peak, params.eps, scene.model.order, where)
+    warn_first_reflection(params.lengths, where)
 
 
 @eqx.filter_jit

@@ -246,3 +246,13 @@ def test_optax_finds_the_quarter_period_phase():
         updates, state = optimiser.update(-scale * slope_at(lag), state)
         lag = optax.apply_updates(lag, updates)
     assert abs(float(lag) - np.pi / 2) < 1e-3
+
+
+def test_doubtful_scenes_warn():
+    """Eager calls warn as the swimmer does: the eps expansion at the elastic sphere's peak force, and the
+    first reflection between neighbours closer than 4.8."""
+    scene = Scene(("rigid", "elastic"), ("force",), CONSTANT)
+    with pytest.warns(es.ExpansionWarning):
+        scene_mean_velocity(SceneParams(0.6, [8.0], [es.Sinusoid(2.0)]), scene)
+    with pytest.warns(es.FirstReflectionWarning):
+        scene_mean_velocity(SceneParams(0.05, [4.0], [es.Sinusoid(4.0, 0.1)]), scene)

@@ -39,8 +39,8 @@ def test_rigid_stroke_integrates_exactly():
     assert abs(float(jnp.min(tr.separation)) - 4.93) < 0.01
 
 
-def test_fourier_and_periodic_forcing_agree():
-    nu = 8.0
+def _fourier_and_periodic(nu):
+    """One profile twice: as a ``Fourier`` series and as a ``Periodic`` callable."""
     fourier = es.Fourier(nu, jnp.array([0.2, 0.0, 0.1]), jnp.array([0.7, 0.0, -0.3]))
     periodic = es.Periodic(
         lambda t: (
@@ -51,6 +51,12 @@ def test_fourier_and_periodic_forcing_agree():
         ),
         nu,
     )
+    return fourier, periodic
+
+
+def test_fourier_and_periodic_forcing_agree():
+    nu = 8.0
+    fourier, periodic = _fourier_and_periodic(nu)
     t = jnp.linspace(0.0, 2.0, 7)
     np.testing.assert_allclose(fourier(t), jax.vmap(periodic)(t), atol=1e-15)
     np.testing.assert_allclose(
@@ -146,16 +152,7 @@ def test_float32_is_refused_with_instructions():
 def test_periodic_integral_and_length_actuation_over_many_periods():
     """Periodic.integral reduces t to one period (f has zero mean), so it stays exact over long runs."""
     nu = 8.0
-    fourier = es.Fourier(nu, jnp.array([0.2, 0.0, 0.1]), jnp.array([0.7, 0.0, -0.3]))
-    periodic = es.Periodic(
-        lambda t: (
-            0.2 * jnp.cos(nu * t)
-            + 0.1 * jnp.cos(3 * nu * t)
-            + 0.7 * jnp.sin(nu * t)
-            - 0.3 * jnp.sin(3 * nu * t)
-        ),
-        nu,
-    )
+    fourier, periodic = _fourier_and_periodic(nu)
     t = jnp.array([0.3, 16.3, 31.9]) * fourier.period
     np.testing.assert_allclose(jax.vmap(periodic.integral)(t), jax.vmap(fourier.integral)(t), atol=1e-13)
     config = C(actuation="length", cycles=16)
