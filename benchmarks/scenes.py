@@ -49,7 +49,7 @@ def chain(n: int, link: str):
     scene = es.Scene(("rigid",) * n, (link,) * (n - 1), es.SwimmerConfig(variant="consistent", rtol=RTOL))
     phases = np.arange(n - 1) * np.pi / 2
     drives = [es.arm_stroke(NU, STROKE, phi) if link == "length" else es.Sinusoid(NU, 0.05) for phi in phases]
-    lengths = ARM + (STROKE * np.cos(phases) if link == "length" else 0.0)
+    lengths = ARM + (STROKE * np.cos(phases) if link == "length" else np.zeros(n - 1))
     return scene, es.SceneParams(0.0, lengths, drives)
 
 

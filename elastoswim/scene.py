@@ -38,8 +38,9 @@ from .params import CONTACT, SwimmerConfig
 from .rigid_pair import warn_first_reflection
 
 LINK_KINDS = ("force", "length", "spring")
-# Newton steps for the tensions of length links: the residual is linear in them for rigid spheres and
-# a polynomial of degree <= 4 for an elastic one, started from the no-interaction tensions.
+# Newton steps for the tensions of length links, started from the no-interaction tensions: with an
+# elastic sphere the residual is a polynomial of degree <= 4 in them (six steps reach round-off, as for
+# the swimmer); with rigid spheres alone it is affine, and one step is exact.
 NEWTON_STEPS = 6
 
 
@@ -325,7 +326,8 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
     def newton(_, x):
         return x - jnp.linalg.solve(jax.jacfwd(residual)(x), residual(x))
 
-    return known.at[solved].set(jax.lax.fori_loop(0, NEWTON_STEPS, newton, known[solved]))
+    steps = NEWTON_STEPS if "elastic" in scene.spheres else 1
+    return known.at[solved].set(jax.lax.fori_loop(0, steps, newton, known[solved]))
 
 
 def _rhs(params: SceneParams, scene: Scene):
