@@ -51,9 +51,11 @@ from .params import SwimmerParams as SwimmerParams
 from .scene import LINK_KINDS as LINK_KINDS
 from .scene import Scene as Scene
 from .scene import SceneParams as SceneParams
+from .scene import SceneTrajectory as SceneTrajectory
 from .scene import Spring as Spring
 from .scene import arm_stroke as arm_stroke
 from .scene import scene_mean_velocity as scene_mean_velocity
+from .scene import simulate_scene as simulate_scene
 from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
 from .sweep import grid_params as grid_params
@@ -82,6 +84,7 @@ __all__ = [
     "Periodic",
     "Scene",
     "SceneParams",
+    "SceneTrajectory",
     "Sinusoid",
     "Spring",
     "SwimmerConfig",
@@ -109,6 +112,7 @@ __all__ = [
     "rigid_pair",
     "scene_mean_velocity",
     "simulate",
+    "simulate_scene",
     "solid_displacement",
     "solid_displacement_term",
     "solid_pressure",

@@ -398,19 +398,68 @@ def _warn(params: SceneParams, scene: Scene, where: str) -> None:
     warn_first_reflection(params.lengths, where)
 
 
-@eqx.filter_jit
-def _scene_mean_velocity(params: SceneParams, scene: Scene):
+def _solve(params: SceneParams, scene: Scene, saveat):
+    """The validated ODE's saved states, in units of the period (``Y = (centroid, L - L(0))/T``)."""
     params = _validated(params)
-    config = scene.model
     period = params.period
     ys = _integrate(
         _rhs(params, scene),
         jnp.zeros(scene.size, dtype=params.eps.dtype),
         lambda state: jnp.min(params.lengths + state[1:] * period),
-        config,
-        diffrax.SaveAt(t1=True),
+        scene.model,
+        saveat,
     )
-    return guard(ys[-1, 0] / config.cycles, *params.failures())  # Ubar = Y_0(cycles) T / (cycles T)
+    return guard(ys, *params.failures())
 
 
-__all__ = ["LINK_KINDS", "Scene", "SceneParams", "Spring", "arm_stroke", "scene_mean_velocity", "velocities"]
+@eqx.filter_jit
+def _scene_mean_velocity(params: SceneParams, scene: Scene):
+    ys = _solve(params, scene, diffrax.SaveAt(t1=True))
+    return ys[-1, 0] / scene.model.cycles  # Ubar = Y_0(cycles) T / (cycles T)
+
+
+class SceneTrajectory(eqx.Module):
+    """A scene's ODE run: ``ts`` (S,); ``positions`` (S, N) of the spheres (the rearmost starts at 0);
+    ``lengths`` (S, N - 1) of the links; ``centroid`` (S,)."""
+
+    ts: jax.Array
+    positions: jax.Array
+    lengths: jax.Array
+    centroid: jax.Array
+
+
+@readable
+def simulate_scene(params: SceneParams, scene: Scene) -> SceneTrajectory:
+    """The sphere positions over ``scene.model.cycles`` periods, ``scene.model.saves_per_cycle`` samples
+    per period (jit-compiled once per scene and shapes)."""
+    _check(params, scene)
+    require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where="simulate_scene")
+    trajectory = _simulate_scene(params, scene)
+    _warn(params, scene, "simulate_scene")
+    return trajectory
+
+
+@eqx.filter_jit
+def _simulate_scene(params: SceneParams, scene: Scene) -> SceneTrajectory:
+    config, period = scene.model, params.period
+    taus = jnp.linspace(0.0, config.cycles, config.cycles * config.saves_per_cycle + 1)
+    ys = _solve(params, scene, diffrax.SaveAt(ts=taus)) * period
+    lengths = params.lengths[None, :] + ys[:, 1:]
+    offsets = jax.vmap(positions)(lengths)
+    # The state holds the centroid's displacement; the rearmost sphere starts at 0.
+    centroid = jnp.mean(positions(params.lengths)) + ys[:, 0]
+    rear = centroid - jnp.mean(offsets, axis=1)
+    return SceneTrajectory(taus * period, rear[:, None] + offsets, lengths, centroid)
+
+
+__all__ = [
+    "LINK_KINDS",
+    "Scene",
+    "SceneParams",
+    "SceneTrajectory",
+    "Spring",
+    "arm_stroke",
+    "scene_mean_velocity",
+    "simulate_scene",
+    "velocities",
+]

@@ -256,3 +256,18 @@ def test_doubtful_scenes_warn():
         scene_mean_velocity(SceneParams(0.6, [8.0], [es.Sinusoid(2.0)]), scene)
     with pytest.warns(es.FirstReflectionWarning):
         scene_mean_velocity(SceneParams(0.05, [4.0], [es.Sinusoid(4.0, 0.1)]), scene)
+
+
+def test_trajectory_is_the_mean_velocitys_run():
+    """simulate_scene: the rearmost sphere starts at 0, positions and lengths agree, the length links
+    follow their prescribed stroke, and the centroid's displacement per period is scene_mean_velocity."""
+    scene = Scene(
+        ("rigid", "rigid", "rigid"), ("length", "spring"), es.SwimmerConfig(variant="consistent", cycles=2)
+    )
+    params = SceneParams(0.0, [9.0, 8.0], [arm_stroke(1.0, 1.0), Spring(0.5, 8.0)])
+    run = es.simulate_scene(params, scene)
+    assert abs(float(run.positions[0, 0])) < 1e-12
+    np.testing.assert_allclose(jnp.diff(run.positions, axis=1), run.lengths, atol=1e-12)
+    np.testing.assert_allclose(run.lengths[:, 0], 8.0 + jnp.cos(run.ts), atol=1e-9)
+    ubar = (run.centroid[-1] - run.centroid[0]) / run.ts[-1]
+    np.testing.assert_allclose(ubar, scene_mean_velocity(params, scene), rtol=1e-12)
