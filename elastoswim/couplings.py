@@ -4,7 +4,7 @@ Each sphere's axial velocity is an exact polynomial in eps, f and 1/L, stored as
 ``{(n, k, m): c}``, meaning ``sum c eps^n f^k L^m`` with ``f = f_A = -f_B``, built once per configuration
 from the stored fields (``axial``: each field and its Laplacian on the axis) and evaluated in the ODE's
 hot path as a few dozen multiply-adds. The tables are built with the two forces apart
-(``force_monomials``, ``PairMonomials`` in ``f_A`` and ``f_B``) and read at ``f_B = -f_A``; a scene of N
+(``PairMonomials`` in ``f_A`` and ``f_B``) and read at ``f_B = -f_A``; a scene of N
 spheres (``elastoswim.scene``) reads the same tables one ordered pair at a time (``pair_monomials``).
 
 Variant "paper" is the paper's first reflection (section 3), exactly: ``U_A = f_A + F_A[v_B](x_A)`` with
@@ -60,6 +60,8 @@ Monomials = dict[tuple[int, int, int], Fraction]
 # tables (``Monomials``) set ``f_A = f``, ``f_B = -f``, and a scene (``elastoswim.scene``) reads them as
 # one sphere's velocity from its own force and its neighbour's.
 PairMonomials = dict[tuple[int, int, int, int], Fraction]
+# The kinds of sphere a pair table knows: A of the swimmer is rigid, B elastic.
+SPHERE_KINDS = ("rigid", "elastic")
 
 
 def add_terms(table: PairMonomials, n: int, powers: tuple[int, int], laurent: Poly, scale) -> None:
@@ -186,23 +188,23 @@ def _force_parts(config: SwimmerConfig):
     return (self_a, on_a), (self_b, on_b)
 
 
-@cache
-def force_monomials(config: SwimmerConfig) -> tuple[PairMonomials, PairMonomials]:
-    """Exact ``(U_A, U_B)`` of the first-reflection model (variant "paper" or "consistent") as polynomials
-    in eps, the two forces ``f_A``, ``f_B`` apart, and 1/L (``PairMonomials``; no far-field truncation).
-
-    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
-    (module docstring).
-    """
-    return tuple(merge(own, coupling) for own, coupling in _force_parts(config))
+def _at_opposite_forces(parts, truncate: bool) -> tuple[Monomials, Monomials]:
+    """The swimmer's ``(U_A, U_B)`` from ``((self_A, couplings_A), (self_B, couplings_B))``: each at
+    ``f_A = f``, ``f_B = -f``, the couplings (not the self parts) cut to their far field if ``truncate``."""
+    (self_a, on_a), (self_b, on_b) = parts
+    on_a, on_b = opposite_forces(on_a), opposite_forces(on_b)
+    if truncate:
+        on_a, on_b = far_field(on_a, on_b)
+    return merge(opposite_forces(self_a), on_a), merge(opposite_forces(self_b), on_b)
 
 
 @cache
 def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
-    """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L: the
-    ``force_monomials`` at ``f_A = f``, ``f_B = -f``.
+    """Exact ``(U_A, U_B)`` of the first-reflection model as polynomials in eps, f and 1/L: the tables
+    built with the two forces apart (``PairMonomials``) at ``f_A = f``, ``f_B = -f``.
 
-    ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
+    Self parts: ``U_A = f_A``, ``U_B = f_B (1 + U_2 eps^2 f_B^2)``; then the couplings of the variant
+    (module docstring). ``config.far_field`` keeps only the slowest power of 1/L of each coupling monomial.
     Variant "calibrated": the consistent tables plus the fitted float monomials of ``elastoswim.calibrated``.
     """
     if config.variant == "calibrated":
@@ -211,19 +213,7 @@ def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
         table_a, table_b = velocity_monomials(config.replace(variant="consistent"))
         fit_a, fit_b = calibrated_corrections(config.orientation)
         return merge(table_a, fit_a), merge(table_b, fit_b)
-    (self_a, on_a), (self_b, on_b) = _force_parts(config)
-    on_a, on_b = opposite_forces(on_a), opposite_forces(on_b)
-    if config.far_field:
-        on_a, on_b = far_field(on_a, on_b)
-    return merge(opposite_forces(self_a), on_a), merge(opposite_forces(self_b), on_b)
-
-
-def _receiver_first(table: PairMonomials, receiver: str) -> PairMonomials:
-    """``{(n, a, b, m): c}`` in the powers of (receiver's, source's) force from (f_A's, f_B's)."""
-    return table if receiver == "A" else {(n, b, a, m): c for (n, a, b, m), c in table.items()}
-
-
-SPHERE_KINDS = ("rigid", "elastic")
+    return _at_opposite_forces(_force_parts(config), config.far_field)
 
 
 def _swap(table: PairMonomials) -> PairMonomials:
@@ -298,12 +288,6 @@ def _rate_parts(config: SwimmerConfig):
 
 
 @cache
-def rate_force_monomials(config: SwimmerConfig) -> tuple[PairMonomials, PairMonomials]:
-    """The sliding-surface terms ``(U_A, U_B)`` in the two rates apart (``force_monomials``' layout)."""
-    return tuple(merge(own, coupling) for own, coupling in _rate_parts(config))
-
-
-@cache
 def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """The sliding-surface terms ``(U_A, U_B)`` as monomials ``{(n, 1, m): c}`` in ``df/dt`` instead of f.
 
@@ -311,11 +295,7 @@ def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """
     if config.variant == "calibrated":
         return rate_monomials(config.replace(variant="consistent"))
-    (self_a, on_a), (self_b, on_b) = _rate_parts(config)
-    on_a, on_b = opposite_forces(on_a), opposite_forces(on_b)
-    if config.far_field:
-        on_a, on_b = far_field(on_a, on_b)
-    return merge(opposite_forces(self_a), on_a), merge(opposite_forces(self_b), on_b)
+    return _at_opposite_forces(_rate_parts(config), config.far_field)
 
 
 def sliding_shift_monomials(config: SwimmerConfig) -> Monomials:

@@ -179,8 +179,8 @@ class SceneParams(eqx.Module):
         ]
 
 
-def _check(params: SceneParams, scene: Scene) -> None:
-    """The drives match the links (types are structure: checked eagerly)."""
+def _check(params: SceneParams, scene: Scene, where: str) -> None:
+    """The drives match the links (types are structure: checked eagerly), in float64."""
     if len(params.drives) != len(scene.links):
         raise ValueError(f"SceneParams has {len(params.drives)} drives for {len(scene.links)} links")
     for i, (kind, drive) in enumerate(zip(scene.links, params.drives, strict=True)):
@@ -189,6 +189,7 @@ def _check(params: SceneParams, scene: Scene) -> None:
             raise TypeError(
                 f"link {i} is a {kind!r} link: its drive must be a {wanted.__name__}, got {type(drive).__name__}"
             )
+    require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where=where)
 
 
 class _Table:
@@ -305,19 +306,17 @@ def _link_lengths(t, state_lengths, params: SceneParams, scene: Scene):
 def tensions(t, lengths, params: SceneParams, scene: Scene):
     """(N - 1,) link tensions at time t and lengths: prescribed, spring, and (length links) solved so
     each length link's rate is ``-2 f_i(t)`` (without the sliding term)."""
-    known = []
-    for kind, drive, length in zip(scene.links, params.drives, lengths, strict=True):
-        if kind == "force":
-            known.append(drive(t))
-        elif kind == "spring":
-            known.append(drive.stiffness * (length - drive.rest))
-        else:
-            known.append(drive(t))  # the start of Newton: the no-interaction tension
-    known = jnp.stack(known)
+    # A length link starts Newton from its profile f_i(t), the no-interaction tension.
+    known = jnp.stack(
+        [
+            drive.stiffness * (length - drive.rest) if kind == "spring" else drive(t)
+            for kind, drive, length in zip(scene.links, params.drives, lengths, strict=True)
+        ]
+    )
     solved = np.flatnonzero(_length_links(scene))
     if not solved.size:
         return known
-    target = jnp.stack([-2 * params.drives[i](t) for i in solved])
+    target = -2 * known[solved]
 
     def residual(x):
         u = velocities(known.at[solved].set(x), lengths, params.eps, scene)
@@ -342,21 +341,24 @@ def _rhs(params: SceneParams, scene: Scene):
         t, y = tau * period, state * period
         state_lengths = params.lengths + y[1:]
         lengths = _link_lengths(t, state_lengths, params, scene)
-        u = velocities(tension_at(t, state_lengths), lengths, eps, scene)
+        if sliding:  # one solve for the tensions and their linearisation in (t, lengths)
+            link_tension, tension_rate = jax.linearize(tension_at, t, state_lengths)
+        else:
+            link_tension = tension_at(t, state_lengths)
+        u = velocities(link_tension, lengths, eps, scene)
         if sliding:
             # The tensions' rates along the motion without sliding (the swimmer's df/dt), then the
             # velocities with the sliding terms.
-            link_tension, rates = jax.jvp(tension_at, (t, state_lengths), (jnp.ones_like(t), jnp.diff(u)))
-            u = velocities(link_tension, lengths, eps, scene, rates)
-        # A length link's rate is its prescribed one (the solve meets it without the sliding term), so
-        # the state holds the prescribed stroke and the contact event sees it.
-        prescribed = jnp.stack(
+            u = velocities(link_tension, lengths, eps, scene, tension_rate(jnp.ones_like(t), jnp.diff(u)))
+        # A length link's rate is its prescribed one, -2 f_i(t) (the solve meets it without the sliding
+        # term), so the state holds the prescribed stroke and the contact event sees it.
+        profile = jnp.stack(
             [
-                -2 * drive(t) if kind == "length" else 0.0
+                drive(t) if kind == "length" else 0.0
                 for kind, drive in zip(scene.links, params.drives, strict=True)
             ]
         )
-        rate = jnp.where(_length_links(scene), prescribed, jnp.diff(u))
+        rate = jnp.where(_length_links(scene), -2 * profile, jnp.diff(u))
         return jnp.concatenate([jnp.mean(u)[None], rate])
 
     return rhs
@@ -371,8 +373,7 @@ def scene_mean_velocity(params: SceneParams, scene: Scene) -> jax.Array:
     """Cycle-mean velocity of the scene's centroid (units of U_ch, along e_z) by the ODE over
     ``scene.model.cycles`` periods. jit-compiled once per scene and shapes; works under ``jax.grad``
     and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the centroid's)."""
-    _check(params, scene)
-    require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where="scene_mean_velocity")
+    _check(params, scene, "scene_mean_velocity")
     ubar = _scene_mean_velocity(params, scene)
     _warn(params, scene, "scene_mean_velocity")
     return ubar
@@ -432,8 +433,7 @@ class SceneTrajectory(eqx.Module):
 def simulate_scene(params: SceneParams, scene: Scene) -> SceneTrajectory:
     """The sphere positions over ``scene.model.cycles`` periods, ``scene.model.saves_per_cycle`` samples
     per period (jit-compiled once per scene and shapes)."""
-    _check(params, scene)
-    require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where="simulate_scene")
+    _check(params, scene, "simulate_scene")
     trajectory = _simulate_scene(params, scene)
     _warn(params, scene, "simulate_scene")
     return trajectory

@@ -44,32 +44,26 @@ def spring_panel(ax, quick: bool) -> None:
     ax.legend(fontsize=8)
 
 
+def _three_sphere(eps, phases, scene, nu=1.0):
+    """Ubar of arms ``10 + cos(nu t + phi_1)``, ``12 + cos(nu t + phi_2)``."""
+    lengths = jnp.stack([base + jnp.cos(phi) for base, phi in zip((10.0, 12.0), phases, strict=True)])
+    drives = [es.arm_stroke(nu, 1.0, phi) for phi in phases]
+    return es.scene_mean_velocity(es.SceneParams(eps, lengths, drives), scene)
+
+
 def elastic_panel(ax, quick: bool) -> None:
-    nu = 1.0
-    eps = np.geomspace(0.01, 0.1, 2 if quick else 5)
+    eps = jnp.asarray(np.geomspace(0.01, 0.1, 2 if quick else 5))
     model = es.SwimmerConfig(variant="consistent", sliding=False)
     rigid = es.Scene(("rigid",) * 3, ("length", "length"), model)
+    strokes = (((0.0, 0.0), "-o", "in phase"), ((np.pi / 2, 0.0), "--s", "quarter period"))
+    baseline = {phases: _three_sphere(0.0, phases, rigid) for phases, _, _ in strokes}  # no eps in it
     for spheres, colour in ((("elastic", "rigid", "rigid"), "C0"), (("rigid", "elastic", "rigid"), "C3")):
         scene = es.Scene(spheres, ("length", "length"), model)
         where = "rear" if spheres[0] == "elastic" else "middle"
-        for phases, style, name in (
-            ((0.0, 0.0), "-o", "in phase"),
-            ((np.pi / 2, 0.0), "--s", "quarter period"),
-        ):
-
-            def ubar(e, scene, phases=phases):
-                lengths = jnp.stack(
-                    [base + jnp.cos(phi) for base, phi in zip((10.0, 12.0), phases, strict=True)]
-                )
-                drives = [es.arm_stroke(nu, 1.0, phi) for phi in phases]
-                return es.scene_mean_velocity(es.SceneParams(e, lengths, drives), scene)
-
-            added = jax.vmap(lambda e, scene=scene, ubar=ubar: ubar(e, scene) - ubar(0.0 * e, rigid))(
-                jnp.asarray(eps)
-            )
-            ax.loglog(
-                eps, np.abs(np.asarray(added)), style, color=colour, ms=4, label=f"{where} elastic, {name}"
-            )
+        for phases, style, name in strokes:
+            elastic = jax.vmap(lambda e, phases=phases, scene=scene: _three_sphere(e, phases, scene))(eps)
+            added = np.abs(np.asarray(elastic - baseline[phases]))
+            ax.loglog(eps, added, style, color=colour, ms=4, label=f"{where} elastic, {name}")
     ax.loglog(eps, 1e-4 * eps / eps[0], "k:", lw=1, label="slope 1")
     ax.set_xlabel(r"$\varepsilon$")
     ax.set_ylabel(r"$|\bar U - \bar U_{\rm rigid}|$")
