@@ -341,15 +341,14 @@ def _rhs(params: SceneParams, scene: Scene):
         t, y = tau * period, state * period
         state_lengths = params.lengths + y[1:]
         lengths = _link_lengths(t, state_lengths, params, scene)
-        if sliding:  # one solve for the tensions and their linearisation in (t, lengths)
-            link_tension, tension_rate = jax.linearize(tension_at, t, state_lengths)
-        else:
-            link_tension = tension_at(t, state_lengths)
-        u = velocities(link_tension, lengths, eps, scene)
+        u = velocities(tension_at(t, state_lengths), lengths, eps, scene)
         if sliding:
             # The tensions' rates along the motion without sliding (the swimmer's df/dt), then the
-            # velocities with the sliding terms.
-            u = velocities(link_tension, lengths, eps, scene, tension_rate(jnp.ones_like(t), jnp.diff(u)))
+            # velocities with the sliding terms. The jvp's primal repeats the solve above, and XLA shares
+            # it: jax.linearize (one solve, stored residuals) measured 4x slower per step and slower to
+            # compile.
+            link_tension, rates = jax.jvp(tension_at, (t, state_lengths), (jnp.ones_like(t), jnp.diff(u)))
+            u = velocities(link_tension, lengths, eps, scene, rates)
         # A length link's rate is its prescribed one, -2 f_i(t) (the solve meets it without the sliding
         # term), so the state holds the prescribed stroke and the contact event sees it.
         profile = jnp.stack(
