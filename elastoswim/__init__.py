@@ -43,6 +43,7 @@ from .fields import surface_radius as surface_radius
 from .fields import surface_shape_term as surface_shape_term
 from .forcing import AbstractForcing as AbstractForcing
 from .forcing import Fourier as Fourier
+from .forcing import Negated as Negated
 from .forcing import Periodic as Periodic
 from .forcing import Sinusoid as Sinusoid
 from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
@@ -54,7 +55,9 @@ from .scene import SceneParams as SceneParams
 from .scene import SceneTrajectory as SceneTrajectory
 from .scene import Spring as Spring
 from .scene import arm_stroke as arm_stroke
+from .scene import as_swimmer as as_swimmer
 from .scene import scene_mean_velocity as scene_mean_velocity
+from .scene import scene_methods as scene_methods
 from .scene import simulate_scene as simulate_scene
 from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
@@ -81,6 +84,7 @@ __all__ = [
     "MethodChoice",
     "ModelError",
     "ModelWarning",
+    "Negated",
     "Periodic",
     "Scene",
     "SceneParams",
@@ -92,6 +96,7 @@ __all__ = [
     "Trajectory",
     "__version__",
     "arm_stroke",
+    "as_swimmer",
     "aspect_ratio",
     "choose_method",
     "constants",
@@ -111,6 +116,7 @@ __all__ = [
     "optimise_forcing",
     "rigid_pair",
     "scene_mean_velocity",
+    "scene_methods",
     "simulate",
     "simulate_scene",
     "solid_displacement",

@@ -25,6 +25,13 @@ If |Ubar| = 0 the tolerance is absolute.
 Candidates are tried in order of cost (``METHODS``, then the ODE's tolerances from loose to tight),
 each at the lowest order that suffices.
 
+Scenes (``SceneParams`` and a ``Scene`` in place of the swimmer's params and config): the swimmer's scene
+is chosen for as the swimmer (``scene.as_swimmer``); any other scene by its quadrature (all links length
+links: points doubled, ``SCENE_QUADRATURE_POINTS``) or the ODE's candidates above, at the top order, then
+the lowest order whose difference from the top order, added to the estimate, still meets tol. Its
+``model_errors`` are the first reflection at the closest approach of any neighbours over one period of the
+chosen run, and the eps expansion at the elastic sphere's peak force.
+
 What the estimate does not cover, because the reference is the model itself: its own modelling errors.
 ``MethodChoice.model_errors`` names them with their sizes where the package can measure them, and
 ``choose_method`` warns when one of them exceeds ``tol`` (no method of this model can then promise it):
@@ -48,7 +55,8 @@ from __future__ import annotations
 import itertools
 import math
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import partial
 
 import jax
 import jax.numpy as jnp
@@ -59,6 +67,16 @@ from .cycle import METHODS, mean_velocity
 from .dynamics import prescribed_separation
 from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams
 from .rigid_pair import first_reflection_error_near
+from .scene import (
+    Scene,
+    SceneParams,
+    as_swimmer,
+    elastic_peak,
+    is_swimmer,
+    scene_mean_velocity,
+    scene_methods,
+    simulate_scene,
+)
 
 # Bound on what the "stroke" quadrature leaves, per d^2 |Ubar| (module docstring).
 STROKE_REMAINDER = 0.5
@@ -72,6 +90,8 @@ ODE_ATOL_RATIO = 1e-3
 # |U(r) - U(r/100)| estimates the error at r up to the error at r/100 (~1 %): a factor 2 covers it.
 ODE_SAFETY = 2.0
 REFERENCE = dict(solver="dopri8", rtol=1e-13, atol=1e-16)
+# A scene's quadrature points per period tried (each judged against twice as many).
+SCENE_QUADRATURE_POINTS = (16, 32, 64, 128, 256)
 
 
 @dataclass(frozen=True)
@@ -96,10 +116,15 @@ def reference_velocity(params: SwimmerParams, config: SwimmerConfig = SwimmerCon
 
 
 def choose_method(
-    params: SwimmerParams, tol: float, config: SwimmerConfig = SwimmerConfig(), *, relative: bool = True
+    params: SwimmerParams | SceneParams,
+    tol: float,
+    config: SwimmerConfig | Scene = SwimmerConfig(),
+    *,
+    relative: bool = True,
 ) -> MethodChoice:
     """The cheapest ``(method, order)`` whose *estimated* error against the reference is <= ``tol``
-    (relative to |Ubar| by default). The estimates bound the actual errors (tested over a grid); with
+    (relative to |Ubar| by default); for a scene, ``params`` a ``SceneParams`` and ``config`` its ``Scene``
+    (then ``MethodChoice.config`` is the chosen ``Scene``). The estimates bound the actual errors (tested over a grid); with
     force actuation the bound on what method "stroke" leaves overstates by up to ~50x (module
     docstring), so a cheaper candidate whose actual error is within that factor below ``tol`` can be
     passed over; with length actuation the estimates are tight. Eager: call it for a representative
@@ -108,6 +133,8 @@ def choose_method(
     one exceeds ``tol``) covers what the reference itself leaves out."""
     if not tol > 0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
+    if isinstance(params, SceneParams):
+        return _choose_for_scene(params, tol, config, relative)
     if not isinstance(config, SwimmerConfig):
         raise TypeError("config must be a SwimmerConfig")
     top = config.order
@@ -125,22 +152,14 @@ def choose_method(
     model_errors = _model_errors(params, config)
 
     def chosen(method, changes, estimate, value):
-        large = {name: error for name, error in model_errors.items() if error > tol}
-        if large:
+        if any(error > tol for error in model_errors.values()):
             calibrated = _calibrated_error(params, config)
             advice = (
                 f"; variant 'calibrated' is within ~{calibrated:.1e} of the full solution here"
                 if config.variant != "calibrated" and calibrated <= tol
                 else ""
             )
-            warnings.warn(
-                f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
-                + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
-                + f" exceeds tol = {tol:.1e}: no method of this model can promise it"
-                + advice,
-                ModelWarning,
-                stacklevel=3,
-            )
+            _warn_model_errors(estimate, model_errors, tol, advice)
         return MethodChoice(method, config.replace(**changes), estimate, value, estimates, model_errors)
 
     values = {method: {top: ubar(method)} for method in METHODS[:-1]}
@@ -167,33 +186,132 @@ def choose_method(
             estimates[(method, k)] = estimate
             if estimate <= tol:
                 return chosen(method, dict(order=k), estimate, values[method][k])
-    # The ODE with constant tsit5 steps (cheapest below the quadratures on the accuracy-cost chart):
-    # its error by step doubling; then adaptive, by tightening the tolerance.
-    constant = {}
-    for n in CONSTANT_STEPS:
-        for m in (n, 2 * n):
-            if m not in constant:
-                constant[m] = ubar("ode", **_constant(m))
-        estimate = ODE_SAFETY * abs(constant[n] - constant[2 * n]) / scale
-        estimates[("ode", top, "constant", n)] = estimate
-        if estimate <= tol:
-            return chosen("ode", _constant(n), estimate, constant[n])
-    ode = {r: ubar("ode", rtol=r, atol=r * ODE_ATOL_RATIO) for r in ODE_RTOLS}
-    ode[REFERENCE["rtol"]] = reference_velocity(params, config)
-    rtols = [*ODE_RTOLS, REFERENCE["rtol"]]
-    for r, tighter in itertools.pairwise(rtols):
-        estimate = ODE_SAFETY * abs(ode[r] - ode[tighter]) / scale
-        estimates[("ode", top, r)] = estimate
-        if estimate <= tol:
-            return chosen("ode", dict(rtol=r, atol=r * ODE_ATOL_RATIO), estimate, ode[r])
+    for setting, changes, error, value in _ode_candidates(
+        partial(ubar, "ode"), lambda: reference_velocity(params, config)
+    ):
+        estimates[("ode", top, *setting)] = error / scale
+        if error / scale <= tol:
+            return chosen("ode", changes, error / scale, value)
+    best = _most_accurate(estimates, tol)
+    changes = candidate_changes(best)
+    return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
+
+
+def _most_accurate(estimates: dict, tol: float):
+    """The key of the smallest estimate, with a warning that none meets ``tol``."""
     best = min(estimates, key=estimates.get)
     warnings.warn(
         f"choose_method: no candidate meets tol = {tol:.1e}; the most accurate, {best}, has an "
         f"estimated error of {estimates[best]:.1e}",
-        stacklevel=2,
+        stacklevel=3,
     )
-    changes = candidate_changes(best)
-    return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
+    return best
+
+
+def _warn_model_errors(estimate: float, model_errors: dict, tol: float, advice: str = "") -> None:
+    large = {name: error for name, error in model_errors.items() if error > tol}
+    if large:
+        warnings.warn(
+            f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
+            + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
+            + f" exceeds tol = {tol:.1e}: no method of this model can promise it"
+            + advice,
+            ModelWarning,
+            stacklevel=4,
+        )
+
+
+def _ode_candidates(ubar, reference):
+    """``(setting, changes, error, value)`` of the ODE's candidates, cheapest first, each computed when
+    asked for: constant tsit5 steps (cheapest below the quadratures on the accuracy-cost chart) by step
+    doubling, then the adaptive tolerances by tightening (the last against ``reference()``).
+    ``ubar(**changes)`` is the ODE's Ubar with the config changes; ``error`` is absolute."""
+    constant = {}
+    for n in CONSTANT_STEPS:
+        for m in (n, 2 * n):
+            if m not in constant:
+                constant[m] = ubar(**_constant(m))
+        yield ("constant", n), _constant(n), ODE_SAFETY * abs(constant[n] - constant[2 * n]), constant[n]
+    ode = {r: ubar(rtol=r, atol=r * ODE_ATOL_RATIO) for r in ODE_RTOLS}
+    ode[REFERENCE["rtol"]] = reference()
+    for r, tighter in itertools.pairwise([*ODE_RTOLS, REFERENCE["rtol"]]):
+        yield (r,), dict(rtol=r, atol=r * ODE_ATOL_RATIO), ODE_SAFETY * abs(ode[r] - ode[tighter]), ode[r]
+
+
+def _quadrature_candidates(ubar):
+    """``(setting, changes, error, value)`` of a scene's quadrature at 16 ... 256 points per period, its
+    error by doubling the points (spectral: the difference bounds the coarser rule's error)."""
+    values = {}
+    for n in SCENE_QUADRATURE_POINTS:
+        for m in (n, 2 * n):
+            if m not in values:
+                values[m] = ubar(quadrature_points=m)
+        yield (n,), dict(quadrature_points=n), ODE_SAFETY * abs(values[n] - values[2 * n]), values[n]
+
+
+def _choose_for_scene(params: SceneParams, tol: float, scene: Scene, relative: bool) -> MethodChoice:
+    """``choose_method`` for a scene: the swimmer's scene by the swimmer's own choice (its closed forms and
+    quadratures), its config turned back into the scene's; any other scene by the cheapest of its
+    quadrature (all links length links) or the ODE's candidates at the top order, then the lowest order
+    whose difference from the top order still fits (``estimates`` keys ``(method, order, setting)``)."""
+    if not isinstance(scene, Scene):
+        raise TypeError("choose_method: for SceneParams, config must be the Scene")
+    if is_swimmer(scene):
+        swimmer, config = as_swimmer(params, scene)
+        choice = choose_method(swimmer, tol, config, relative=relative)
+        model = choice.config.replace(actuation="force", orientation=1)
+        return replace(choice, config=scene.replace(model=model))
+    top, model = scene.model.order, scene.model.replace(step="adaptive")
+
+    def ubar(method, **changes):
+        with warnings.catch_warnings():  # candidates are tried on purpose
+            warnings.simplefilter("ignore", ModelWarning)
+            return float(scene_mean_velocity(params, scene.replace(model=model.replace(**changes)), method))
+
+    if "quadrature" in scene_methods(scene):
+        method, candidates = "quadrature", _quadrature_candidates(partial(ubar, "quadrature"))
+    else:
+        method = "ode"
+        candidates = _ode_candidates(partial(ubar, "ode"), lambda: ubar("ode", **REFERENCE))
+    estimates, tried = {}, {}
+    for setting, changes, error, value in candidates:
+        scale = abs(value) if relative and value else 1.0
+        key = (method, top, *setting)
+        estimates[key], tried[key] = error / scale, (changes, error, value, scale)
+        if error / scale <= tol:
+            break
+    else:
+        key = _most_accurate(estimates, tol)
+    changes, error, value, scale = tried[key]
+    # the lowest order that still fits: its difference from the top order (same method and setting) added
+    chosen_order, estimate = top, estimates[key]
+    if "elastic" in scene.spheres:  # a rigid scene's tables do not depend on the order
+        for k in range(top):
+            lower = ubar(method, order=k, **changes)
+            candidate = (error + abs(lower - value)) / scale
+            estimates[(method, k, *key[2:])] = candidate
+            if candidate <= tol:
+                chosen_order, estimate, value = k, candidate, lower
+                break
+    chosen = scene.replace(model=model.replace(order=chosen_order, **changes))
+    model_errors = _scene_model_errors(params, chosen)
+    _warn_model_errors(estimate, model_errors, tol)
+    return MethodChoice(method, chosen, estimate, value, estimates, model_errors)
+
+
+def _scene_model_errors(params: SceneParams, scene: Scene) -> dict:
+    """A scene's own errors that the estimates leave out, relative: the first reflection at the closest
+    approach of any neighbours over the chosen run, and the eps expansion at the elastic sphere's peak
+    force (module docstring)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelWarning)
+        closest = float(
+            jnp.min(simulate_scene(params, scene.replace(model=scene.model.replace(cycles=1))).lengths)
+        )
+    errors = {"first reflection": first_reflection_error_near(closest)}
+    if "elastic" in scene.spheres:
+        errors["eps expansion"] = (float(params.eps) * elastic_peak(params, scene)) ** (scene.model.order + 1)
+    return errors
 
 
 def _closest_approach(params: SwimmerParams, config: SwimmerConfig) -> float:

@@ -4,7 +4,8 @@ Every profile is an ``AbstractForcing``: an immutable pytree whose numbers are a
 and ``optax`` act on them and sweeps do not recompile), with a period and zero mean (a force with a
 non-zero mean would drive the spheres steadily apart or together, and no stroke would repeat), and the
 methods every consumer needs: value, derivative, integral, moments, peak, minimum quadrature points and
-its own input checks. ``Sinusoid``, ``Fourier`` and ``Periodic`` are final. Time is in units of
+its own input checks. ``Sinusoid``, ``Fourier``, ``Periodic`` and ``Negated`` (another profile, reversed)
+are final. Time is in units of
 R0/U_ch, so ``f`` is also sphere A's isolated velocity.
 """
 
@@ -271,6 +272,46 @@ class Periodic(AbstractForcing):
                 "forcing f(t) must have zero mean over a period (a mean force drives the spheres apart or together)",
             ),
         ]
+
+
+class Negated(AbstractForcing):
+    """``-g(t)`` for a profile ``g``: the same stroke pushed the other way (a mirrored scene's tension).
+    Equal to ``g`` with its coefficients negated to round-off (negation is exact; a compiled program may
+    still group the products differently)."""
+
+    inner: AbstractForcing
+
+    def __init__(self, inner: AbstractForcing):
+        if not isinstance(inner, AbstractForcing):
+            raise TypeError(f"Negated needs an AbstractForcing, got {type(inner).__name__}")
+        self.inner = inner
+
+    @property
+    def nu(self):
+        return self.inner.nu
+
+    def quadrature_minimum(self, degree: int) -> int:
+        return self.inner.quadrature_minimum(degree)
+
+    def __call__(self, t):
+        return -self.inner(t)
+
+    def derivative(self, t):
+        return -self.inner.derivative(t)
+
+    def integral(self, t):
+        return -self.inner.integral(t)
+
+    def peak(self):
+        return self.inner.peak()
+
+    def moments(self, degree: int, points: int):
+        """``(-1)^k <g^k>``: the inner profile's moments, exactly signed."""
+        signs = jnp.asarray([(-1.0) ** k for k in range(degree + 1)])
+        return signs * self.inner.moments(degree, points)
+
+    def failures(self):
+        return self.inner.failures()
 
 
 def cycle_mean(fn, period, points: int):

@@ -70,10 +70,11 @@ class SwimmerParams(eqx.Module):
 
 
 def leaf_at(params, path: str):
-    """The node of ``params`` at the dotted attribute path ``path`` (``"eps"``, ``"forcing.nu"``)."""
+    """The node of ``params`` at the dotted path ``path`` (``"eps"``, ``"forcing.nu"``; digits index a
+    sequence)."""
     node = params
     for part in path.split("."):
-        node = getattr(node, part)
+        node = node[int(part)] if part.isdigit() else getattr(node, part)
     return node
 
 
@@ -96,17 +97,22 @@ def with_leaves(params, paths, leaves):
     return eqx.tree_at(lambda q: [leaf_at(q, path) for path in paths], params, list(leaves))
 
 
-def array_paths(params: SwimmerParams) -> tuple[str, ...]:
-    """The dotted paths of every array leaf: eps, L and the forcing's arrays."""
-    return (
-        "eps",
-        "L",
-        *(
-            f"forcing.{name}"
-            for name in vars(params.forcing)
-            if isinstance(getattr(params.forcing, name), jax.Array)
-        ),
+def array_paths(params) -> tuple[str, ...]:
+    """The dotted paths of every array leaf, nested modules included (``"eps"``, ``"L"``,
+    ``"forcing.amplitude"``, ``"forcing.inner.sin"``; a sequence's entries by index)."""
+    return tuple(
+        ".".join(_path_part(key) for key in path)
+        for path, leaf in jax.tree_util.tree_flatten_with_path(params)[0]
+        if isinstance(leaf, jax.Array)
     )
+
+
+def _path_part(key) -> str:
+    if isinstance(key, jax.tree_util.GetAttrKey):
+        return key.name
+    if isinstance(key, jax.tree_util.SequenceKey):
+        return str(key.idx)
+    raise TypeError(f"a parameter leaf under {key!r}: only attributes and sequence entries have paths")
 
 
 @dataclass(frozen=True)

@@ -32,9 +32,10 @@ import numpy as np
 
 from ._validate import as_real, eps_failure, guard, is_concrete, readable, require_float64, warn_expansion
 from .couplings import SPHERE_KINDS, pair_monomials, self_monomials
-from .dynamics import _integrate, final_state
-from .forcing import AbstractForcing, Fourier
-from .params import CONTACT, SwimmerConfig
+from .cycle import METHODS, mean_velocity
+from .dynamics import CONTACT_MESSAGE, _integrate, final_state, simulate
+from .forcing import AbstractForcing, Fourier, Negated, cycle_mean
+from .params import CONTACT, SwimmerConfig, SwimmerParams
 from .rigid_pair import warn_first_reflection
 
 LINK_KINDS = ("force", "length", "spring")
@@ -83,13 +84,16 @@ class Scene:
         for message, ok in checks.items():
             if not ok:
                 raise ValueError(f"Scene: {message}; got spheres={spheres}, links={links}")
+        swimmer = is_swimmer(self)
         model_checks = {
-            "variant 'calibrated' is fitted to the two-sphere swimmer alone: use the swimmer": model.variant
-            != "calibrated",
+            "variant 'calibrated' is fitted to the two-sphere swimmer alone (one rigid, one elastic sphere)": model.variant
+            != "calibrated"
+            or swimmer,
             "variant 'paper' is the paper's own scene: one rigid and one elastic sphere": model.variant
             != "paper"
-            or sorted(spheres) == ["elastic", "rigid"],
-            "far_field is not defined for scenes (the swimmer's truncation pairs the two spheres' terms)": not model.far_field,
+            or swimmer,
+            "far_field is the swimmer's alone (its truncation pairs the two spheres' terms)": not model.far_field
+            or swimmer,
             "model.actuation and model.orientation are the scene's links and layout: keep their defaults": model.actuation
             == "force"
             and model.orientation == 1,
@@ -329,17 +333,16 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
     return known.at[solved].set(jax.lax.fori_loop(0, steps, newton, known[solved]))
 
 
-def _rhs(params: SceneParams, scene: Scene):
-    """The ODE in units of the period for ``Y = (centroid, L - L(0))/T``, as the swimmer's."""
-    period, eps = params.period, params.eps
+def _motion(params: SceneParams, scene: Scene):
+    """``u(t, state_lengths)``: the (N,) sphere velocities at time t, the lengths of the force and spring
+    links those of the state (a length link's is prescribed), the sliding terms included."""
+    eps = params.eps
     sliding = scene.model.variant == "consistent" and scene.model.sliding and "elastic" in scene.spheres
 
     def tension_at(t, state_lengths):
         return tensions(t, _link_lengths(t, state_lengths, params, scene), params, scene)
 
-    def rhs(tau, state):
-        t, y = tau * period, state * period
-        state_lengths = params.lengths + y[1:]
+    def motion(t, state_lengths):
         lengths = _link_lengths(t, state_lengths, params, scene)
         u = velocities(tension_at(t, state_lengths), lengths, eps, scene)
         if sliding:
@@ -349,6 +352,18 @@ def _rhs(params: SceneParams, scene: Scene):
             # compile.
             link_tension, rates = jax.jvp(tension_at, (t, state_lengths), (jnp.ones_like(t), jnp.diff(u)))
             u = velocities(link_tension, lengths, eps, scene, rates)
+        return u
+
+    return motion
+
+
+def _rhs(params: SceneParams, scene: Scene):
+    """The ODE in units of the period for ``Y = (centroid, L - L(0))/T``, as the swimmer's."""
+    period, motion = params.period, _motion(params, scene)
+
+    def rhs(tau, state):
+        t, y = tau * period, state * period
+        u = motion(t, params.lengths + y[1:])
         # A length link's rate is its prescribed one, -2 f_i(t) (the solve meets it without the sliding
         # term), so the state holds the prescribed stroke and the contact event sees it.
         profile = jnp.stack(
@@ -363,38 +378,102 @@ def _rhs(params: SceneParams, scene: Scene):
     return rhs
 
 
+def _quadrature(params: SceneParams, scene: Scene):
+    """Ubar of a scene whose links are all length links: every length is prescribed, so the centroid's
+    velocity is a function of time alone and its cycle mean a trapezoidal quadrature over one period
+    (``scene.model.quadrature_points``; spectral, the model's own value with no stroke approximation);
+    contact is checked at the quadrature's points."""
+    params = _validated(params)
+    period, points, motion = params.period, scene.model.quadrature_points, _motion(params, scene)
+    t = jnp.arange(points) * (period / points)
+    closest = jnp.min(jax.vmap(lambda t: _link_lengths(t, params.lengths, params, scene))(t))
+    ubar = cycle_mean(lambda t: jnp.mean(motion(t, params.lengths)), period, points)
+    ubar = eqx.error_if(ubar, closest <= CONTACT, CONTACT_MESSAGE)
+    return guard(ubar, *params.failures())
+
+
 def _validated(params: SceneParams):
     return eqx.tree_at(lambda p: p.lengths, params, guard(params.lengths, *params.failures()))
 
 
+def is_swimmer(scene: Scene) -> bool:
+    """Whether the scene is the two-sphere swimmer: one rigid and one elastic sphere, joined by a force or
+    length link (``as_swimmer``)."""
+    return sorted(scene.spheres) == ["elastic", "rigid"]
+
+
+def as_swimmer(params: SceneParams, scene: Scene) -> tuple[SwimmerParams, SwimmerConfig]:
+    """The swimmer a two-sphere scene is (``is_swimmer``): ``(SwimmerParams, SwimmerConfig)`` with the link's
+    kind as the actuation, the rigid sphere A and the elastic B (orientation 1 when A is behind, -1 when
+    it is in front; A's force density is the tension, or its negative). The scene functions run the
+    swimmer's own programs on it, so a two-sphere scene and its swimmer agree bit for bit."""
+    if not is_swimmer(scene):
+        raise ValueError(f"as_swimmer: the scene is not one rigid and one elastic sphere: {scene.spheres}")
+    orientation = 1 if scene.spheres[0] == "rigid" else -1
+    # sphere 0 gets +t: A's force density is t when A is sphere 0, -t when it is sphere 1
+    forcing = params.drives[0] if orientation == 1 else Negated(params.drives[0])
+    config = scene.model.replace(actuation=scene.links[0], orientation=orientation)
+    return SwimmerParams(params.eps, params.lengths[0], forcing), config
+
+
+def scene_methods(scene: Scene) -> tuple[str, ...]:
+    """The methods ``scene_mean_velocity`` takes for the scene, cheapest first: the swimmer's four for the
+    swimmer's scene (``cycle.METHODS``); "quadrature" (exact to the model, no ODE) and "ode" for a scene
+    whose links are all length links; "ode" otherwise."""
+    if is_swimmer(scene):
+        return METHODS
+    if all(kind == "length" for kind in scene.links):
+        return ("quadrature", "ode")
+    return ("ode",)
+
+
 @readable
-def scene_mean_velocity(params: SceneParams, scene: Scene) -> jax.Array:
-    """Cycle-mean velocity of the scene's centroid (units of U_ch, along e_z) by the ODE over
-    ``scene.model.cycles`` periods. jit-compiled once per scene and shapes; works under ``jax.grad``
-    and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the centroid's)."""
+def scene_mean_velocity(params: SceneParams, scene: Scene, method: str = "ode") -> jax.Array:
+    """Cycle-mean velocity of the scene's centroid (units of U_ch, along e_z) by ``method`` (one of
+    ``scene_methods(scene)``): the ODE over ``scene.model.cycles`` periods, or the quadrature of a scene
+    whose lengths are all prescribed. jit-compiled once per scene, method and shapes; works under
+    ``jax.grad`` and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the
+    centroid's). The swimmer's scene runs ``mean_velocity`` itself (``as_swimmer``)."""
     _check(params, scene, "scene_mean_velocity")
-    ubar = _scene_mean_velocity(params, scene)
+    if method not in scene_methods(scene):
+        raise ValueError(
+            f"scene_mean_velocity: method must be one of {scene_methods(scene)} for this scene, got {method!r}"
+        )
+    if is_swimmer(scene):
+        return mean_velocity(*_swimmer_call(params, scene, method))
+    ubar = _scene_mean_velocity(params, scene, method)
     _warn(params, scene, "scene_mean_velocity")
     return ubar
 
 
+def _swimmer_call(params: SceneParams, scene: Scene, method: str = "ode"):
+    swimmer, config = as_swimmer(params, scene)
+    return swimmer, method, config
+
+
+def elastic_peak(params: SceneParams, scene: Scene) -> float:
+    """The elastic sphere's peak force density (host value): its links' peak tensions summed (a spring's
+    at its start); 0 without an elastic sphere."""
+    if "elastic" not in scene.spheres:
+        return 0.0
+    e, peak = scene.spheres.index("elastic"), 0.0
+    for i in (e - 1, e):
+        if 0 <= i < len(scene.links):
+            drive = params.drives[i]
+            if isinstance(drive, Spring):
+                peak += float(np.max(np.abs(drive.stiffness * (params.lengths[i] - drive.rest))))
+            else:
+                peak += float(drive.peak())
+    return peak
+
+
 def _warn(params: SceneParams, scene: Scene, where: str) -> None:
     """Eager calls only, after the result (an error is never preceded by a warning): the eps expansion at
-    the elastic sphere's peak force (its links' peak tensions; a spring's at its start), and the first
-    reflection between the closest neighbours."""
+    the elastic sphere's peak force, and the first reflection between the closest neighbours."""
     if not is_concrete(params):
         return
     if "elastic" in scene.spheres:
-        e = scene.spheres.index("elastic")
-        peak = 0.0
-        for i in (e - 1, e):
-            if 0 <= i < len(scene.links):
-                drive = params.drives[i]
-                if isinstance(drive, Spring):
-                    peak += float(np.max(np.abs(drive.stiffness * (params.lengths[i] - drive.rest))))
-                else:
-                    peak += float(drive.peak())
-        warn_expansion(peak, params.eps, scene.model.order, where)
+        warn_expansion(elastic_peak(params, scene), params.eps, scene.model.order, where)
     warn_first_reflection(params.lengths, where)
 
 
@@ -414,7 +493,9 @@ def _solve(params: SceneParams, scene: Scene, saveat=None):
 
 
 @eqx.filter_jit
-def _scene_mean_velocity(params: SceneParams, scene: Scene):
+def _scene_mean_velocity(params: SceneParams, scene: Scene, method: str):
+    if method == "quadrature":
+        return _quadrature(params, scene)
     return _solve(params, scene)[0] / scene.model.cycles  # Ubar = Y_0(cycles) T / (cycles T)
 
 
@@ -433,9 +514,20 @@ def simulate_scene(params: SceneParams, scene: Scene) -> SceneTrajectory:
     """The sphere positions over ``scene.model.cycles`` periods, ``scene.model.saves_per_cycle`` samples
     per period (jit-compiled once per scene and shapes)."""
     _check(params, scene, "simulate_scene")
-    trajectory = _simulate_scene(params, scene)
+    if is_swimmer(scene):
+        swimmer, _, config = _swimmer_call(params, scene)
+        trajectory = _from_swimmer(simulate(swimmer, config), config.orientation, swimmer.L)
+    else:
+        trajectory = _simulate_scene(params, scene)
     _warn(params, scene, "simulate_scene")
     return trajectory
+
+
+def _from_swimmer(run, orientation: int, rest) -> SceneTrajectory:
+    """The swimmer's ``Trajectory`` as its scene's: the spheres rear first, the rearmost starting at 0."""
+    rear, front = (run.z_a, run.z_b) if orientation == 1 else (run.z_b + rest, run.z_a + rest)
+    spheres = jnp.stack([rear, front], axis=1)
+    return SceneTrajectory(run.ts, spheres, run.separation[:, None], jnp.mean(spheres, axis=1))
 
 
 @eqx.filter_jit
@@ -458,7 +550,11 @@ __all__ = [
     "SceneTrajectory",
     "Spring",
     "arm_stroke",
+    "as_swimmer",
+    "elastic_peak",
+    "is_swimmer",
     "scene_mean_velocity",
+    "scene_methods",
     "simulate_scene",
     "velocities",
 ]

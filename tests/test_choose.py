@@ -126,3 +126,62 @@ def test_model_errors_name_what_the_estimate_leaves_out():
         warnings.simplefilter("error", es.ModelWarning)
         far = choose_method(es.SwimmerParams(0.1, 40.0, es.Sinusoid(10.0)), 1e-3, config)
     assert far.model_errors["first reflection"] < 1e-3
+
+
+def _scene_reference(params, scene):
+    tight = scene.replace(model=scene.model.replace(**es.choose.REFERENCE, order=3))
+    return float(es.scene_mean_velocity(params, tight))
+
+
+def test_the_swimmers_scene_is_chosen_for_as_the_swimmer():
+    """The two-sphere scene gets the swimmer's own choice (its closed forms and quadratures), the config
+    returned as the scene's."""
+    scene = es.Scene(("elastic", "rigid"), ("length",), es.SwimmerConfig(variant="consistent"))
+    params = es.SceneParams(0.1, [10.0], [es.Sinusoid(2.0)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", es.ModelWarning)
+        choice = choose_method(params, 1e-3, scene)
+        swimmer, config = es.as_swimmer(params, scene)
+        alone = choose_method(swimmer, 1e-3, config)
+    assert (choice.method, choice.estimate, choice.value) == (alone.method, alone.estimate, alone.value)
+    assert isinstance(choice.config, es.Scene) and choice.config.spheres == scene.spheres
+    assert float(es.scene_mean_velocity(params, choice.config, choice.method)) == choice.value
+
+
+@pytest.mark.parametrize("links", [("length", "length"), ("length", "spring")])
+@pytest.mark.parametrize("tol", [1e-6, 1e-9])
+def test_a_scenes_choice_meets_tol(links, tol):
+    """Three rigid spheres: prescribed lengths by the quadrature, a spring arm by the ODE; the choice's
+    actual error against the reference (dopri8 at rtol 1e-13) is within tol and its estimate."""
+    scene = es.Scene(("rigid",) * 3, links, es.SwimmerConfig(variant="consistent"))
+    second = es.arm_stroke(1.0, 0.7, 0.2) if links[1] == "length" else es.Spring(0.5, 8.0)
+    params = es.SceneParams(0.0, [6.0 + np.cos(1.0), 8.0], [es.arm_stroke(1.0, 1.0, 1.0), second])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", es.ModelWarning)
+        choice = choose_method(params, tol, scene)
+    assert choice.method == ("quadrature" if links[1] == "length" else "ode")
+    actual = abs(choice.value / _scene_reference(params, scene) - 1)
+    assert actual <= max(tol, REFERENCE_ROUNDOFF), (choice.estimates, actual)
+    assert actual <= max(choice.estimate, REFERENCE_ROUNDOFF)
+    assert float(es.scene_mean_velocity(params, choice.config, choice.method)) == choice.value
+    assert "first reflection" in choice.model_errors
+
+
+def test_an_elastic_scene_is_chosen_the_lowest_order_that_fits():
+    """An elastic middle sphere: a loose tol takes a lower order than the model's, a tight one the top
+    order; both within tol of the reference."""
+    model = es.SwimmerConfig(variant="consistent", sliding=False)
+    scene = es.Scene(("rigid", "elastic", "rigid"), ("length", "length"), model)
+    params = es.SceneParams(
+        0.05, [6.0 + np.cos(1.0), 8.0], [es.arm_stroke(1.0, 1.0, 1.0), es.arm_stroke(1.0, 0.7, 0.2)]
+    )
+    reference = _scene_reference(params, scene)
+    orders = []
+    for tol in (1e-2, 1e-9):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", es.ModelWarning)
+            choice = choose_method(params, tol, scene)
+        assert abs(choice.value / reference - 1) <= tol, choice.estimates
+        orders.append(choice.config.model.order)
+    assert orders[0] < 3 and orders[1] == 3, orders
+    assert "eps expansion" in choice.model_errors

@@ -127,3 +127,22 @@ def test_second_derivatives_agree_across_the_adjoints_that_support_them():
     hessian = jax.hessian(lambda x: ubar(x, "direct"))(x)
     np.testing.assert_allclose(jax.hessian(lambda x: ubar(x, "forward"))(x), hessian, rtol=1e-10)
     np.testing.assert_allclose(jax.jacrev(jax.jacrev(lambda x: ubar(x, "recursive")))(x), hessian, rtol=1e-10)
+
+
+def test_a_nested_forcings_leaves_are_differentiated():
+    """A forcing inside another (``Negated``): the rule finds the inner leaves (a rule that looked one
+    level deep returned zero for them), in both branches, and equals the forcing written out."""
+    inner = es.Fourier(10.0, jnp.array([0.1, 0.0, 0.05]), jnp.array([0.9, 0.2, 0.0]))
+    written_out = es.Fourier(10.0, -inner.cos, -inner.sin)
+    for negated, plain in (
+        (es.Negated(es.Sinusoid(10.0, -1.0)), es.Sinusoid(10.0)),
+        (es.Negated(inner), written_out),
+    ):
+        grad = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode"))(negated)
+        expected = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode"))(plain)
+        assert float(jnp.max(jnp.abs(grad.inner.nu))) > 0
+        np.testing.assert_allclose(grad.inner.nu, expected.nu, rtol=1e-10)
+        for name in ("amplitude",) if isinstance(plain, es.Sinusoid) else ("cos", "sin"):
+            np.testing.assert_allclose(
+                getattr(grad.inner, name), -getattr(expected, name), rtol=1e-10, atol=1e-14
+            )

@@ -11,7 +11,7 @@ import pytest
 
 import elastoswim as es
 from elastoswim.couplings import opposite_forces, pair_monomials, self_monomials, velocity_monomials
-from elastoswim.scene import Scene, SceneParams, Spring, arm_stroke, scene_mean_velocity
+from elastoswim.scene import Scene, SceneParams, Spring, arm_stroke, as_swimmer, scene_mean_velocity
 
 NU = 1.0
 RIGID3 = Scene(("rigid",) * 3, ("length", "length"))
@@ -59,21 +59,72 @@ def test_a_rigid_pair_is_rotne_prager():
         ("consistent", "force", 1),
         ("consistent", "length", 1),
         ("consistent", "force", -1),
+        ("consistent", "length", -1),
+        ("calibrated", "length", 1),
     ],
 )
 def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):
-    """Same steps (constant), same model: the scene's Ubar is the swimmer's to round-off; the mirrored
-    swimmer is the scene (elastic, rigid) with the tension -f."""
+    """Bit for bit, by every method of the swimmer and through jax.grad: the scene runs the swimmer's
+    programs (as_swimmer). The mirrored swimmer is the scene (elastic, rigid) with the tension -f, equal
+    to the swimmer with the forcing's amplitude negated to round-off."""
     config = CONSTANT.replace(variant=variant)
-    swimmer = es.mean_velocity(
-        es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0)),
-        "ode",
-        config.replace(actuation=actuation, orientation=orientation),
-    )
     spheres = ("rigid", "elastic") if orientation == 1 else ("elastic", "rigid")
     scene = Scene(spheres, (actuation,), config)
-    got = scene_mean_velocity(SceneParams(0.1, [6.0], [es.Sinusoid(2.0, float(orientation))]), scene)
-    np.testing.assert_allclose(got, swimmer, rtol=1e-12)
+
+    def scene_params(amplitude):
+        return SceneParams(0.1, [6.0], [es.Sinusoid(2.0, amplitude)])
+
+    swimmer, swimmer_config = as_swimmer(scene_params(1.0), scene)
+    assert swimmer_config == config.replace(actuation=actuation, orientation=orientation)
+    for method in es.METHODS:
+        got = scene_mean_velocity(scene_params(1.0), scene, method)
+        assert got == es.mean_velocity(swimmer, method, swimmer_config)
+        natural = es.mean_velocity(
+            es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0, float(orientation))), method, swimmer_config
+        )
+        np.testing.assert_allclose(got, natural, rtol=1e-13 if orientation == 1 else 1e-12)
+        if orientation == 1:
+            assert got == natural
+    grad = jax.grad(lambda a: scene_mean_velocity(scene_params(a), scene))(1.0)
+    signed = orientation * jax.grad(
+        lambda a: es.mean_velocity(es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0, a)), "ode", swimmer_config)
+    )(float(orientation))
+    np.testing.assert_allclose(grad, signed, rtol=1e-12)
+    run, alone = es.simulate_scene(scene_params(1.0), scene), es.simulate(swimmer, swimmer_config)
+    rear, front = (alone.z_a, alone.z_b) if orientation == 1 else (alone.z_b + 6.0, alone.z_a + 6.0)
+    assert jnp.array_equal(run.positions, jnp.stack([rear, front], axis=1))
+    assert jnp.array_equal(run.lengths[:, 0], alone.separation)
+
+
+def test_scenes_of_prescribed_lengths_are_a_quadrature():
+    """With every link a length link the centroid's velocity is a function of time alone: the quadrature
+    equals the ODE at a tight tolerance, its error falls geometrically with the points (spectral), and the
+    other scenes refuse it."""
+    tight = es.SwimmerConfig(variant="consistent", solver="dopri8", rtol=1e-13, atol=1e-16)
+    for spheres in (("rigid",) * 3, ("rigid", "elastic", "rigid")):
+        scene = Scene(spheres, ("length", "length"), tight)
+        params = SceneParams(
+            0.05,
+            [6.0 + np.cos(1.0), 8.0 + 0.7 * np.cos(0.2)],
+            [arm_stroke(NU, 1.0, 1.0), arm_stroke(NU, 0.7, 0.2)],
+        )
+        ode = float(scene_mean_velocity(params, scene))
+        errors = []
+        for points in (6, 12, 24):
+            rule = scene.replace(model=tight.replace(quadrature_points=points))
+            errors.append(abs(float(scene_mean_velocity(params, rule, "quadrature")) / ode - 1))
+        assert errors[-1] < 1e-11, (spheres, errors)
+        assert errors[1] < 1e-2 * errors[0], (spheres, errors)  # geometric, not algebraic
+    assert es.scene_methods(RIGID3) == ("quadrature", "ode")
+    spring = Scene(("rigid",) * 3, ("length", "spring"))
+    with pytest.raises(ValueError, match="method must be one of"):
+        scene_mean_velocity(
+            SceneParams(0.0, [8.0, 8.0], [arm_stroke(1.0, 1.0), Spring(1.0, 8.0)]), spring, "quadrature"
+        )
+    with pytest.raises(es.ModelError, match="contact"):
+        scene_mean_velocity(
+            SceneParams(0.0, [4.0, 8.0], [arm_stroke(1.0, 3.0), arm_stroke(1.0, 1.0)]), RIGID3, "quadrature"
+        )
 
 
 def _ga(l1, l2, d1, d2, phi1, phi2):
@@ -205,7 +256,13 @@ def test_bad_scenes_and_parameters_raise():
     with pytest.raises(ValueError, match="springs alone"):
         Scene(("rigid", "rigid"), ("spring",))
     with pytest.raises(ValueError, match="calibrated"):
-        Scene(model=es.SwimmerConfig(variant="calibrated"))
+        Scene(("rigid", "rigid", "elastic"), ("force", "force"), es.SwimmerConfig(variant="calibrated"))
+    with pytest.raises(ValueError, match="far_field"):
+        Scene(
+            ("rigid", "rigid", "elastic"),
+            ("force", "force"),
+            es.SwimmerConfig(variant="consistent", far_field=True),
+        )
     with pytest.raises(ValueError, match="paper"):
         Scene(("rigid", "rigid", "elastic"), ("force", "force"), es.SwimmerConfig(variant="paper"))
     scene = Scene(("rigid", "rigid", "rigid"), ("length", "spring"))
