@@ -308,15 +308,55 @@ def sliding_shift_monomials(config: SwimmerConfig) -> Monomials:
 
 
 def evaluate_monomials(table: Monomials, f, separation, eps):
-    """``sum c eps^n f^k L^m`` (arrays broadcast), as ``f^(k - n) (eps f)^n L^m``: every velocity term has
-    ``k >= n`` (it is f times a function of eps f), so eps = 0 with a large f gives no 0 * inf."""
+    """``sum c eps^n f^k L^m`` (arrays broadcast), as ``f^(k - n) (eps f)^n P(L)``: every velocity term has
+    ``k >= n`` (it is f times a function of eps f), so eps = 0 with a large f gives no 0 * inf. The terms
+    are grouped by their powers of f and eps f, each group's polynomial in 1/L (and L) by Horner's rule
+    and the powers shared: a few operations per group instead of several per term, which keeps the traced
+    programs (and so their compile times) small."""
     shape = jnp.broadcast_shapes(jnp.shape(f), jnp.shape(separation), jnp.shape(eps))
     out = jnp.zeros(shape, dtype=jnp.result_type(f, separation, eps, float))
-    s = eps * f
-    for (n, k, m), c in sorted(table.items()):
+    groups: dict[tuple[int, int], dict[int, Fraction]] = {}
+    for (n, k, m), c in table.items():
         if c:
-            out = out + float(c) * f ** (k - n) * s**n * separation**m
+            groups.setdefault((k - n, n), {})[m] = c
+    if not groups:
+        return out
+    powers = {"f": _Powers(f), "s": _Powers(eps * f)}
+    inverse = 1 / separation if any(m < 0 for terms in groups.values() for m in terms) else None
+    for (a, b), terms in sorted(groups.items()):
+        out = out + powers["f"][a] * powers["s"][b] * _laurent(terms, separation, inverse)
     return out
+
+
+class _Powers:
+    """``x^k`` by repeated products, each power traced once and shared (derivatives at x = 0 stay finite)."""
+
+    def __init__(self, x):
+        self.values = [jnp.ones_like(x), x]
+
+    def __getitem__(self, k: int):
+        while len(self.values) <= k:
+            self.values.append(self.values[-1] * self.values[1])
+        return self.values[k]
+
+
+def _horner(coefficients: list[float], x):
+    """``sum_j coefficients[j] x^j`` by Horner's rule (x None: the constant term)."""
+    value = coefficients[-1]
+    for c in reversed(coefficients[:-1]):
+        value = value * x + c
+    return value
+
+
+def _laurent(terms: dict[int, Fraction], separation, inverse):
+    """``sum_m c_m L^m``: the negative powers by Horner in 1/L, the others in L."""
+    low, high = min(min(terms), 0), max(max(terms), 0)
+    below = [float(terms.get(-j, 0)) for j in range(1, -low + 1)]  # 1/L, 1/L^2, ...
+    above = [float(terms.get(j, 0)) for j in range(high + 1)]  # 1, L, L^2, ...
+    value = _horner(above, separation) if high else above[0]
+    if below:
+        value = value + inverse * _horner(below, inverse)
+    return value
 
 
 def sphere_velocities(f, separation, eps, config: SwimmerConfig, rate=0.0):

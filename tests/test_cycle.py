@@ -151,10 +151,13 @@ def test_paper_mean_velocity_is_even_in_f(method, rng):
     odd = jnp.array([1.0, 0.0, 1.0, 0.0, 1.0])
     forcing = es.Fourier(forcing.nu, forcing.cos * odd, forcing.sin * odd)
     flipped = es.Fourier(forcing.nu, -forcing.cos, -forcing.sin)
+    # atol: Ubar ~ 3e-7 is what is left of the two spheres' O(0.1) velocities, so its round-off is
+    # absolute, ~1e-17 (choose.ROUNDOFF per max|f|), not relative
     np.testing.assert_allclose(
         es.mean_velocity(params(forcing=flipped), method),
         es.mean_velocity(params(forcing=forcing), method),
         rtol=1e-12,
+        atol=es.choose.ROUNDOFF * forcing.peak(),
     )
 
 
