@@ -5,11 +5,14 @@ Run ``python benchmarks/scenes.py`` (``--quick``: fewer sizes and repeats). Prin
 
 1. the time per cycle mean (ODE, tsit5 at rtol 1e-10, jitted and warm) and the compile time for N = 2, 3,
    4, 8, 16, 32 rigid spheres with every link a prescribed length (the tensions solved at each instant:
-   N - 1 unknowns, N (N - 1) ordered pairs) and with every link a prescribed force;
+   N - 1 unknowns, N (N - 1) ordered pairs), the same by the scene's quadrature (every length prescribed:
+   64 points per period, no ODE), and with every link a prescribed force (N = 2 is the swimmer's scene
+   of two rigid spheres: the scene engine, not the swimmer's program);
 2. the rigid three-sphere swimmer of Golestanian & Ajdari (prescribed arms) against a plain NumPy/SciPy
    implementation of the same model (Rotne-Prager pair mobility ``3/(2d) - 1/d^3``, the tensions by
-   ``numpy.linalg.solve``, ``solve_ivp(DOP853)`` at the same tolerance): the two values and the time of
-   each, side by side.
+   ``numpy.linalg.solve``, ``solve_ivp(DOP853)`` at the same tolerance) and against the same integration
+   with a peer code's mobilities, pystokes' ``unbounded.Rbm.mobilityTT`` (Rotne-Prager; installed by
+   ``pip install "elastoswim[peer]"``, skipped without it): the values and the time of each, side by side.
 """
 
 from __future__ import annotations
@@ -53,17 +56,48 @@ def chain(n: int, link: str):
     return scene, es.SceneParams(0.0, lengths, drives)
 
 
-def scipy_three_sphere(phases, rtol):
-    """The same rigid three-sphere model in NumPy/SciPy: Ubar of the centroid over one period."""
+def rotne_prager(z):
+    """(3, 2): the three spheres' velocities per unit tension of each link, the axial Rotne-Prager
+    mobility ``3/(2d) - 1/d^3`` in NumPy."""
+    d = np.abs(z[:, None] - z[None, :]) + np.eye(3)
+    mobility = np.where(np.eye(3) == 1, 1.0, 1.5 / d - 1 / d**3)
+    return mobility @ LINKS
+
+
+# sphere forces per unit tension of each link: sphere i gets +t_i, sphere i + 1 gets -t_i
+LINKS = np.array([[1.0, 0.0], [-1.0, 1.0], [0.0, -1.0]])
+
+
+def pystokes_mobility():
+    """``rotne_prager`` by pystokes (``None`` if it is not installed): one mobilityTT call per link, the
+    spheres on the z axis, viscosity 1/(6 pi) so that a unit sphere's self-mobility is 1."""
+    try:
+        import pystokes
+    except ImportError:
+        return None
+    rbm = pystokes.unbounded.Rbm(radius=1.0, particles=3, viscosity=1 / (6 * np.pi))
+
+    def mobility(z):
+        r = np.concatenate([np.zeros(6), z])
+        columns = []
+        for force in LINKS.T:
+            v = np.zeros(9)
+            rbm.mobilityTT(v, r, np.concatenate([np.zeros(6), force]))
+            columns.append(v[6:])
+        return np.stack(columns, axis=1)
+
+    return mobility
+
+
+def scipy_three_sphere(phases, rtol, per_tension=rotne_prager):
+    """The same rigid three-sphere model in NumPy/SciPy: Ubar of the centroid over one period, the
+    spheres' velocities per unit tension from ``per_tension(z)`` (3, 2)."""
 
     def velocities(t, lengths):
-        z = np.concatenate([[0.0], np.cumsum(lengths)])
-        d = np.abs(z[:, None] - z[None, :]) + np.eye(3)
-        mobility = np.where(np.eye(3) == 1, 1.0, 1.5 / d - 1 / d**3)
-        links = np.array([[1.0, 0.0], [-1.0, 1.0], [0.0, -1.0]])  # sphere forces from the tensions
+        velocity_per_tension = per_tension(np.concatenate([[0.0], np.cumsum(lengths)]))
         rates = np.array([-STROKE * NU * np.sin(NU * t + phi) for phi in phases])  # dL_i/dt
-        arms = np.diff(mobility @ links, axis=0)  # U_{i+1} - U_i per unit tension
-        return mobility @ links @ np.linalg.solve(arms, rates)
+        arms = np.diff(velocity_per_tension, axis=0)  # U_{i+1} - U_i per unit tension
+        return velocity_per_tension @ np.linalg.solve(arms, rates)
 
     def rhs(t, state):
         lengths = ARM + STROKE * np.cos(NU * t + np.asarray(phases))
@@ -83,17 +117,25 @@ def main() -> None:
     sizes = (2, 3, 4, 8) if args.quick else (2, 3, 4, 8, 16, 32)
 
     print("1. cost of a cycle mean against N (rigid spheres; ms per call, warm; compile s)")
-    print(f"{'N':>4} {'pairs':>6} {'length links':>14} {'compile':>8} {'force links':>13} {'compile':>8}")
+    print(
+        f"{'N':>4} {'pairs':>6} {'length links':>14} {'compile':>8} {'quadrature':>11} {'compile':>8} "
+        f"{'force links':>13} {'compile':>8}"
+    )
     for n in sizes:
         row = []
-        for link in ("length", "force"):
+        for link, method in (("length", "ode"), ("length", "quadrature"), ("force", "ode")):
             scene, params = chain(n, link)
-            ubar = jax.jit(lambda p, scene=scene: es.scene_mean_velocity(p, scene))
+            ubar = jax.jit(lambda p, scene=scene, method=method: es.scene_mean_velocity(p, scene, method))
             start = time.perf_counter()
             jax.block_until_ready(ubar(params))
             compile_s = time.perf_counter() - start
             row += [1e3 * timed(lambda ubar=ubar, params=params: ubar(params), repeats), compile_s]
-        print(f"{n:>4} {n * (n - 1):>6} {row[0]:>14.3f} {row[1]:>8.2f} {row[2]:>13.3f} {row[3]:>8.2f}")
+        print(
+            f"{n:>4} {n * (n - 1):>6} "
+            + " ".join(
+                f"{w:>{k}.3f} {c:>8.2f}" for w, c, k in zip(row[::2], row[1::2], (14, 11, 13), strict=True)
+            )
+        )
 
     print(
         "\n2. rigid three-sphere swimmer (arms 10 + cos(t + phi), phases pi/2, 0) against NumPy/SciPy DOP853"
@@ -105,13 +147,41 @@ def main() -> None:
         [ARM + STROKE * np.cos(phi) for phi in phases],
         [es.arm_stroke(NU, STROKE, phi) for phi in phases],
     )
-    ubar = jax.jit(lambda p: es.scene_mean_velocity(p, scene))
-    t_jax = timed(lambda: ubar(params), repeats)
     t_np = timed(lambda: scipy_three_sphere(phases, RTOL), max(repeats // 3, 2))
-    u_jax, u_np = float(ubar(params)), scipy_three_sphere(phases, RTOL)
-    print(f"   elastoswim: Ubar = {u_jax:.12e}, {1e3 * t_jax:.3f} ms")
-    print(f"   NumPy/SciPy: Ubar = {u_np:.12e}, {1e3 * t_np:.3f} ms")
-    print(f"   relative difference {abs(u_jax / u_np - 1):.1e}; speed-up {t_np / t_jax:.1f}x")
+    u_np = scipy_three_sphere(phases, RTOL)
+    print(f"   NumPy/SciPy:            Ubar = {u_np:.12e}, {1e3 * t_np:.3f} ms")
+    peer = pystokes_mobility()
+    if peer is None:
+        print('   pystokes: not installed (pip install "elastoswim[peer]")')
+    else:
+        t_peer = timed(lambda: scipy_three_sphere(phases, RTOL, peer), max(repeats // 3, 2))
+        u_peer = scipy_three_sphere(phases, RTOL, peer)
+        print(
+            f"   pystokes + SciPy:       Ubar = {u_peer:.12e}, {1e3 * t_peer:.3f} ms: relative difference "
+            f"{abs(u_peer / u_np - 1):.1e} from NumPy"
+        )
+        # the instantaneous velocities of the same tensions at 64 instants of the stroke
+        gap = 0.0
+        for t in np.arange(64) * (2 * np.pi / NU / 64):
+            lengths = ARM + STROKE * np.cos(NU * t + np.asarray(phases))
+            tension = np.array([0.3, -0.2])
+            ours = np.asarray(
+                es.scene.velocities(jax.numpy.asarray(tension), jax.numpy.asarray(lengths), 0.0, scene)
+            )
+            theirs = peer(np.concatenate([[0.0], np.cumsum(lengths)])) @ tension
+            gap = max(gap, float(np.max(np.abs(ours - theirs)) / np.max(np.abs(theirs))))
+        print(
+            f"   instantaneous velocities, elastoswim against pystokes: largest relative difference {gap:.1e}"
+        )
+    for method in ("ode", "quadrature"):
+        ubar = jax.jit(lambda p, method=method: es.scene_mean_velocity(p, scene, method))
+        t_jax = timed(lambda ubar=ubar: ubar(params), repeats)
+        u_jax = float(ubar(params))
+        print(
+            f"   elastoswim {method:<12} Ubar = {u_jax:.12e}, {1e3 * t_jax:.3f} ms: relative difference "
+            f"{abs(u_jax / u_np - 1):.1e}, speed-up {t_np / t_jax:.1f}x"
+            + ("" if peer is None else f" ({t_peer / t_jax:.1f}x over pystokes)")
+        )
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ from .cycle import mean_velocity_grad as mean_velocity_grad
 from .design import Constraints as Constraints
 from .design import DesignResult as DesignResult
 from .design import optimise_forcing as optimise_forcing
+from .design import stroke_at_power as stroke_at_power
 from .dynamics import Trajectory as Trajectory
 from .dynamics import simulate as simulate
 from .faxen import faxen as faxen
@@ -51,12 +52,14 @@ from .params import SwimmerConfig as SwimmerConfig
 from .params import SwimmerParams as SwimmerParams
 from .scene import LINK_KINDS as LINK_KINDS
 from .scene import Scene as Scene
+from .scene import SceneMeans as SceneMeans
 from .scene import SceneParams as SceneParams
 from .scene import SceneTrajectory as SceneTrajectory
 from .scene import Spring as Spring
 from .scene import arm_stroke as arm_stroke
 from .scene import as_swimmer as as_swimmer
 from .scene import scene_mean_velocity as scene_mean_velocity
+from .scene import scene_means as scene_means
 from .scene import scene_methods as scene_methods
 from .scene import simulate_scene as simulate_scene
 from .sphere import aspect_ratio as aspect_ratio
@@ -87,6 +90,7 @@ __all__ = [
     "Negated",
     "Periodic",
     "Scene",
+    "SceneMeans",
     "SceneParams",
     "SceneTrajectory",
     "Sinusoid",
@@ -116,6 +120,7 @@ __all__ = [
     "optimise_forcing",
     "rigid_pair",
     "scene_mean_velocity",
+    "scene_means",
     "scene_methods",
     "simulate",
     "simulate_scene",
@@ -125,6 +130,7 @@ __all__ = [
     "solid_pressure_term",
     "sphere_velocities",
     "sphere_velocity",
+    "stroke_at_power",
     "surface_radius",
     "surface_shape_term",
     "sweep",

@@ -21,6 +21,10 @@ the midpoint velocity would reward B running away. Such designs are therefore op
 actuation (the stroke prescribed, so periodic: the same ``<f^3>`` effect is then genuine swimming, a
 closed loop in separation and shape), with a ``DriftWarning``; the result records the configuration used.
 Half-wave antisymmetric designs (``odd_harmonics_only``) keep the actuation asked for.
+
+Scenes: ``stroke_at_power`` is the same kind of feasibility map for a scene's stroke under a bound on the
+mean power of its links (``scene.scene_means``): it scales the stroke's amplitudes until the power is the
+bound, so an optax loop over the stroke's shape (phases, amplitude ratios) stays on the constraint.
 """
 
 from __future__ import annotations
@@ -39,12 +43,16 @@ from .cycle import METHODS, _rates_jit
 from .forcing import Fourier
 from .params import CONTACT, SwimmerConfig, SwimmerParams
 from .rigid_pair import first_reflection_approach
+from .scene import Scene, scene_means
 
 OBJECTIVES = ("velocity", "efficiency")
 # Redraws of the progress bar over a run.
 PROGRESS_UPDATES = 50
 # Equispaced points per harmonic for the amplitude bound: 1/cos(pi/64) = 1.0012 over the grid maximum.
 PEAK_POINTS_PER_HARMONIC = 64
+# Fixed-point iterations of stroke_at_power: the power is quadratic in the amplitude scale up to a
+# relative O(d/l), so each iteration shrinks the power's relative error by about that factor.
+POWER_ITERATIONS = 4
 
 
 class Constraints(eqx.Module):
@@ -274,3 +282,17 @@ def _run(raw, state, sharpness, reference, params, mask, objective, method, conf
         return (raw, state), record
 
     return jax.lax.scan(step, (raw, state), sharpness)
+
+
+def stroke_at_power(stroke, scene: Scene, power, method: str = "ode", iterations: int = POWER_ITERATIONS):
+    """``(params, means)``: the scene's stroke ``stroke(r)`` (a ``SceneParams`` for each amplitude scale r)
+    at the scale whose mean power (``scene_means``, units of 6 pi mu R0 U_ch^2) is ``power``, by
+    ``r <- r sqrt(power / P(r))`` from r = 1, and its ``SceneMeans``. The power is quadratic in r at small
+    amplitude, so the iterations converge by a factor O(d/l) each (d the arms' amplitude, l their length);
+    differentiable (jax.grad, jax.jacfwd) through them, for a design of the stroke's shape under the bound.
+    """
+    scale = jnp.ones(())
+    for _ in range(iterations):
+        scale = scale * jnp.sqrt(power / scene_means(stroke(scale), scene, method).power)
+    params = stroke(scale)
+    return params, scene_means(params, scene, method)

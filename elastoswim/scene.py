@@ -276,6 +276,7 @@ def positions(lengths):
 def velocities(tensions, lengths, eps, scene: Scene, rates=None):
     """(N,) axial velocities (units of U_ch) from the link tensions (N - 1,) and lengths (N - 1,), and
     the tensions' time derivatives ``rates`` (sliding; None: zero)."""
+    tensions, lengths, eps = jnp.asarray(tensions), jnp.asarray(lengths), jnp.asarray(eps)
     forces, z = sphere_forces(tensions), positions(lengths)
     force_rates = None if rates is None else sphere_forces(rates)
     u = jnp.zeros_like(z)
@@ -334,8 +335,9 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
 
 
 def _motion(params: SceneParams, scene: Scene):
-    """``u(t, state_lengths)``: the (N,) sphere velocities at time t, the lengths of the force and spring
-    links those of the state (a length link's is prescribed), the sliding terms included."""
+    """``(u, t) = motion(time, state_lengths)``: the (N,) sphere velocities at that time, the sliding terms
+    included, and the (N - 1,) link tensions; the lengths of the force and spring links are the state's
+    (a length link's is prescribed)."""
     eps = params.eps
     sliding = scene.model.variant == "consistent" and scene.model.sliding and "elastic" in scene.spheres
 
@@ -344,7 +346,8 @@ def _motion(params: SceneParams, scene: Scene):
 
     def motion(t, state_lengths):
         lengths = _link_lengths(t, state_lengths, params, scene)
-        u = velocities(tension_at(t, state_lengths), lengths, eps, scene)
+        link_tension = tension_at(t, state_lengths)
+        u = velocities(link_tension, lengths, eps, scene)
         if sliding:
             # The tensions' rates along the motion without sliding (the swimmer's df/dt), then the
             # velocities with the sliding terms. The jvp's primal repeats the solve above, and XLA shares
@@ -352,18 +355,25 @@ def _motion(params: SceneParams, scene: Scene):
             # compile.
             link_tension, rates = jax.jvp(tension_at, (t, state_lengths), (jnp.ones_like(t), jnp.diff(u)))
             u = velocities(link_tension, lengths, eps, scene, rates)
-        return u
+        return u, link_tension
 
     return motion
 
 
-def _rhs(params: SceneParams, scene: Scene):
-    """The ODE in units of the period for ``Y = (centroid, L - L(0))/T``, as the swimmer's."""
+def _power(u, link_tension):
+    """The rate of working of the links on the spheres, ``sum_i F_i U_i = -sum_i t_i dL_i/dt`` (units of
+    6 pi mu R0 U_ch^2: a tension's unit, 6 pi mu R0 U_ch, times a velocity's)."""
+    return -jnp.dot(link_tension, jnp.diff(u))
+
+
+def _rhs(params: SceneParams, scene: Scene, work: bool):
+    """The ODE in units of the period for ``Y = (centroid, L - L(0))/T``, as the swimmer's; with ``work``
+    the links' work over T appended (its rate the power, so its end value over the cycles is the mean)."""
     period, motion = params.period, _motion(params, scene)
 
     def rhs(tau, state):
         t, y = tau * period, state * period
-        u = motion(t, params.lengths + y[1:])
+        u, link_tension = motion(t, params.lengths + y[1 : scene.size])
         # A length link's rate is its prescribed one, -2 f_i(t) (the solve meets it without the sliding
         # term), so the state holds the prescribed stroke and the contact event sees it.
         profile = jnp.stack(
@@ -373,23 +383,28 @@ def _rhs(params: SceneParams, scene: Scene):
             ]
         )
         rate = jnp.where(_length_links(scene), -2 * profile, jnp.diff(u))
-        return jnp.concatenate([jnp.mean(u)[None], rate])
+        power = [_power(u, link_tension)[None]] if work else []
+        return jnp.concatenate([jnp.mean(u)[None], rate, *power])
 
     return rhs
 
 
 def _quadrature(params: SceneParams, scene: Scene):
-    """Ubar of a scene whose links are all length links: every length is prescribed, so the centroid's
-    velocity is a function of time alone and its cycle mean a trapezoidal quadrature over one period
-    (``scene.model.quadrature_points``; spectral, the model's own value with no stroke approximation);
-    contact is checked at the quadrature's points."""
+    """``(Ubar, mean power)`` of a scene whose links are all length links: every length is prescribed, so
+    the velocities are functions of time alone and their cycle means trapezoidal quadratures over one
+    period (``scene.model.quadrature_points``; spectral, the model's own values with no stroke
+    approximation); contact is checked at the quadrature's points."""
     params = _validated(params)
     period, points, motion = params.period, scene.model.quadrature_points, _motion(params, scene)
     t = jnp.arange(points) * (period / points)
     closest = jnp.min(jax.vmap(lambda t: _link_lengths(t, params.lengths, params, scene))(t))
-    ubar = cycle_mean(lambda t: jnp.mean(motion(t, params.lengths)), period, points)
-    ubar = eqx.error_if(ubar, closest <= CONTACT, CONTACT_MESSAGE)
-    return guard(ubar, *params.failures())
+
+    def means(t):
+        u, link_tension = motion(t, params.lengths)
+        return jnp.stack([jnp.mean(u), _power(u, link_tension)])
+
+    out = eqx.error_if(cycle_mean(means, period, points), closest <= CONTACT, CONTACT_MESSAGE)
+    return guard(out, *params.failures())
 
 
 def _validated(params: SceneParams):
@@ -420,11 +435,12 @@ def scene_methods(scene: Scene) -> tuple[str, ...]:
     """The methods ``scene_mean_velocity`` takes for the scene, cheapest first: the swimmer's four for the
     swimmer's scene (``cycle.METHODS``); "quadrature" (exact to the model, no ODE) and "ode" for a scene
     whose links are all length links; "ode" otherwise."""
-    if is_swimmer(scene):
-        return METHODS
-    if all(kind == "length" for kind in scene.links):
-        return ("quadrature", "ode")
-    return ("ode",)
+    return METHODS if is_swimmer(scene) else _engine_methods(scene)
+
+
+def _engine_methods(scene: Scene) -> tuple[str, ...]:
+    """The scene engine's methods: the quadrature where every length is prescribed, and the ODE."""
+    return ("quadrature", "ode") if all(kind == "length" for kind in scene.links) else ("ode",)
 
 
 @readable
@@ -441,7 +457,7 @@ def scene_mean_velocity(params: SceneParams, scene: Scene, method: str = "ode") 
         )
     if is_swimmer(scene):
         return mean_velocity(*_swimmer_call(params, scene, method))
-    ubar = _scene_mean_velocity(params, scene, method)
+    (ubar,) = _scene_means(params, scene, method, False)
     _warn(params, scene, "scene_mean_velocity")
     return ubar
 
@@ -477,15 +493,15 @@ def _warn(params: SceneParams, scene: Scene, where: str) -> None:
     warn_first_reflection(params.lengths, where)
 
 
-def _solve(params: SceneParams, scene: Scene, saveat=None):
+def _solve(params: SceneParams, scene: Scene, saveat=None, work: bool = False):
     """The validated ODE's states at ``saveat`` (``None``: the end state only), in units of the period
-    (``Y = (centroid, L - L(0))/T``)."""
+    (``Y = (centroid, L - L(0))/T``, then with ``work`` the links' work over T)."""
     params = _validated(params)
     period = params.period
     problem = (
-        _rhs(params, scene),
-        jnp.zeros(scene.size, dtype=params.eps.dtype),
-        lambda state: jnp.min(params.lengths + state[1:] * period),
+        _rhs(params, scene, work),
+        jnp.zeros(scene.size + work, dtype=params.eps.dtype),
+        lambda state: jnp.min(params.lengths + state[1 : scene.size] * period),
         scene.model,
     )
     ys = final_state(*problem) if saveat is None else _integrate(*problem, saveat)
@@ -493,10 +509,39 @@ def _solve(params: SceneParams, scene: Scene, saveat=None):
 
 
 @eqx.filter_jit
-def _scene_mean_velocity(params: SceneParams, scene: Scene, method: str):
+def _scene_means(params: SceneParams, scene: Scene, method: str, work: bool):
+    """``(Ubar, mean power)`` (``work``) or ``(Ubar,)``: the ODE's ``Y(cycles)/cycles`` (the state is
+    scaled by T), or the quadrature."""
     if method == "quadrature":
-        return _quadrature(params, scene)
-    return _solve(params, scene)[0] / scene.model.cycles  # Ubar = Y_0(cycles) T / (cycles T)
+        return _quadrature(params, scene)[: 1 + work]
+    end = _solve(params, scene, work=work) / scene.model.cycles
+    return jnp.concatenate([end[:1], end[scene.size :]])
+
+
+class SceneMeans(eqx.Module):
+    """A scene's cycle means: ``velocity`` Ubar of the centroid (units of U_ch, along e_z) and ``power``,
+    the mean rate of working of the links, which the fluid dissipates (units of 6 pi mu R0 U_ch^2; the
+    elastic and spring energies are periodic over a repeating stroke)."""
+
+    velocity: jax.Array
+    power: jax.Array
+
+
+@readable
+def scene_means(params: SceneParams, scene: Scene, method: str = "ode") -> SceneMeans:
+    """Ubar and the mean power of the links, in one solve (``method`` as ``scene_mean_velocity``, the
+    swimmer's scene by the scene engine: its "ode" and, with a length link, "quadrature"; its velocity
+    then equals the swimmer's program to round-off). For a stroke of least power, or a design under a
+    power bound."""
+    _check(params, scene, "scene_means")
+    methods = _engine_methods(scene)
+    if method not in methods:
+        raise ValueError(f"scene_means: method must be one of {methods} for this scene, got {method!r}")
+    if scene.model.variant == "calibrated" or scene.model.far_field:
+        raise ValueError("scene_means: the scene engine has no variant 'calibrated' or far_field")
+    ubar, power = _scene_means(params, scene, method, True)
+    _warn(params, scene, "scene_means")
+    return SceneMeans(ubar, power)
 
 
 class SceneTrajectory(eqx.Module):
@@ -546,6 +591,7 @@ def _simulate_scene(params: SceneParams, scene: Scene) -> SceneTrajectory:
 __all__ = [
     "LINK_KINDS",
     "Scene",
+    "SceneMeans",
     "SceneParams",
     "SceneTrajectory",
     "Spring",
@@ -554,6 +600,7 @@ __all__ = [
     "elastic_peak",
     "is_swimmer",
     "scene_mean_velocity",
+    "scene_means",
     "scene_methods",
     "simulate_scene",
     "velocities",

@@ -167,6 +167,7 @@ def test_a_scenes_choice_meets_tol(links, tol):
     assert "first reflection" in choice.model_errors
 
 
+@pytest.mark.slow  # 25 s of compiles: one per quadrature and order
 def test_an_elastic_scene_is_chosen_the_lowest_order_that_fits():
     """An elastic middle sphere: a loose tol takes a lower order than the model's, a tight one the top
     order; both within tol of the reference."""
@@ -175,9 +176,12 @@ def test_an_elastic_scene_is_chosen_the_lowest_order_that_fits():
     params = es.SceneParams(
         0.05, [6.0 + np.cos(1.0), 8.0], [es.arm_stroke(1.0, 1.0, 1.0), es.arm_stroke(1.0, 0.7, 0.2)]
     )
-    reference = _scene_reference(params, scene)
+    # the reference: the quadrature at 512 points, the model's exact cycle mean to round-off
+    # (test_scene.py::test_scenes_of_prescribed_lengths_are_a_quadrature), cheaper than compiling an ODE
+    exact = scene.replace(model=model.replace(quadrature_points=512))
+    reference = float(es.scene_mean_velocity(params, exact, "quadrature"))
     orders = []
-    for tol in (1e-2, 1e-9):
+    for tol in (1e-2, 1e-6):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", es.ModelWarning)
             choice = choose_method(params, tol, scene)

@@ -134,12 +134,13 @@ def test_a_nested_forcings_leaves_are_differentiated():
     level deep returned zero for them), in both branches, and equals the forcing written out."""
     inner = es.Fourier(10.0, jnp.array([0.1, 0.0, 0.05]), jnp.array([0.9, 0.2, 0.0]))
     written_out = es.Fourier(10.0, -inner.cos, -inner.sin)
+    config = C(step="constant", steps_per_cycle=16)  # the rule is the same; constant steps compile faster
     for negated, plain in (
         (es.Negated(es.Sinusoid(10.0, -1.0)), es.Sinusoid(10.0)),
         (es.Negated(inner), written_out),
     ):
-        grad = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode"))(negated)
-        expected = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode"))(plain)
+        grad = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode", config))(negated)
+        expected = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode", config))(plain)
         assert float(jnp.max(jnp.abs(grad.inner.nu))) > 0
         np.testing.assert_allclose(grad.inner.nu, expected.nu, rtol=1e-10)
         for name in ("amplitude",) if isinstance(plain, es.Sinusoid) else ("cos", "sin"):

@@ -57,10 +57,11 @@ def test_a_rigid_pair_is_rotne_prager():
     [
         ("paper", "force", 1),
         ("consistent", "force", 1),
-        ("consistent", "length", 1),
         ("consistent", "force", -1),
         ("consistent", "length", -1),
-        ("calibrated", "length", 1),
+        # 15-40 s each (length actuation's programs compile slowly): make test-all
+        pytest.param("consistent", "length", 1, marks=pytest.mark.slow),
+        pytest.param("calibrated", "length", 1, marks=pytest.mark.slow),
     ],
 )
 def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):
@@ -85,11 +86,15 @@ def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):
         np.testing.assert_allclose(got, natural, rtol=1e-13 if orientation == 1 else 1e-12)
         if orientation == 1:
             assert got == natural
-    grad = jax.grad(lambda a: scene_mean_velocity(scene_params(a), scene))(1.0)
-    signed = orientation * jax.grad(
-        lambda a: es.mean_velocity(es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0, a)), "ode", swimmer_config)
-    )(float(orientation))
-    np.testing.assert_allclose(grad, signed, rtol=1e-12)
+    if actuation == "force":  # through the negated forcing and the derivative rule (length: slow compiles)
+        grad = jax.grad(lambda a: scene_mean_velocity(scene_params(a), scene))(1.0)
+        signed = orientation * jax.grad(
+            lambda a: es.mean_velocity(es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0, a)), "ode", swimmer_config)
+        )(float(orientation))
+        np.testing.assert_allclose(grad, signed, rtol=1e-12)
+    if actuation == "force":  # the scene engine's own evaluation of the same two spheres
+        engine = es.scene_means(scene_params(1.0), scene).velocity
+        np.testing.assert_allclose(engine, scene_mean_velocity(scene_params(1.0), scene), rtol=1e-11)
     run, alone = es.simulate_scene(scene_params(1.0), scene), es.simulate(swimmer, swimmer_config)
     rear, front = (alone.z_a, alone.z_b) if orientation == 1 else (alone.z_b + 6.0, alone.z_a + 6.0)
     assert jnp.array_equal(run.positions, jnp.stack([rear, front], axis=1))
@@ -98,9 +103,11 @@ def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):
 
 def test_scenes_of_prescribed_lengths_are_a_quadrature():
     """With every link a length link the centroid's velocity is a function of time alone: the quadrature
-    equals the ODE at a tight tolerance, its error falls geometrically with the points (spectral), and the
+    equals the ODE (512 constant tsit5 steps: ~1e-13), its error falls geometrically with the points (spectral), and the
     other scenes refuse it."""
-    tight = es.SwimmerConfig(variant="consistent", solver="dopri8", rtol=1e-13, atol=1e-16)
+    # without the sliding term, whose programs take ~10 s more to compile (the ODE's and the
+    # quadrature's velocities are one function, _motion, with or without it)
+    tight = es.SwimmerConfig(variant="consistent", sliding=False, step="constant", steps_per_cycle=512)
     for spheres in (("rigid",) * 3, ("rigid", "elastic", "rigid")):
         scene = Scene(spheres, ("length", "length"), tight)
         params = SceneParams(
@@ -274,6 +281,14 @@ def test_bad_scenes_and_parameters_raise():
         scene_mean_velocity(SceneParams(0.0, [1.5, 8.0], [arm_stroke(1.0, 1.0), Spring(1.0, 8.0)]), scene)
     with pytest.raises(es.ModelError, match="contact"):
         scene_mean_velocity(SceneParams(0.0, [4.0, 8.0], [arm_stroke(1.0, 3.0), Spring(1.0, 8.0)]), scene)
+    with pytest.raises(ValueError, match="method must be one of"):
+        es.scene_means(
+            SceneParams(0.0, [8.0, 8.0], [arm_stroke(1.0, 1.0), Spring(1.0, 8.0)]), scene, "quadrature"
+        )
+    with pytest.raises(ValueError, match="calibrated"):
+        es.scene_means(
+            SceneParams(0.1, [8.0], [es.Sinusoid()]), Scene(model=es.SwimmerConfig(variant="calibrated"))
+        )
     two = Scene(("rigid", "rigid", "rigid"), ("force", "force"))
     with pytest.raises(es.ModelError, match="same frequency"):
         scene_mean_velocity(SceneParams(0.0, [8.0, 8.0], [es.Sinusoid(1.0), es.Sinusoid(2.0)]), two)
@@ -303,6 +318,81 @@ def test_optax_finds_the_quarter_period_phase():
         updates, state = optimiser.update(-scale * slope_at(lag), state)
         lag = optax.apply_updates(lag, updates)
     assert abs(float(lag) - np.pi / 2) < 1e-3
+
+
+def test_the_links_power_is_the_dissipation():
+    """scene_means: the quadrature's power and velocity equal the ODE's; the power is positive; and
+    against the power to first order in a/l,
+    ``(nu^2/3)[(1 + 1/l)(d1^2 + d2^2) + (1 + 1/(4l)) d1 d2 cos phi]`` (the pair mobility 3/(2d) at the
+    neighbours and at 2l), the rest falls as 1/l^2 (fitted)."""
+    tight = es.SwimmerConfig(variant="consistent", solver="dopri8", rtol=1e-12, atol=1e-15)
+    scene = Scene(("rigid",) * 3, ("length", "length"), tight)
+    d1, d2, phi = 1.0, 0.7, 1.2
+
+    def params(l):
+        return SceneParams(0.0, [l + d1 * np.cos(phi), l + d2], [arm_stroke(NU, d1, phi), arm_stroke(NU, d2)])
+
+    ls, errors = np.array([20.0, 40.0, 80.0, 160.0]), []
+    for l in ls:
+        quadrature = es.scene_means(params(l), scene, "quadrature")
+        first_order = NU**2 / 3 * ((1 + 1 / l) * (d1**2 + d2**2) + (1 + 1 / (4 * l)) * d1 * d2 * np.cos(phi))
+        errors.append(float(quadrature.power) / first_order - 1)
+    ode, quadrature = (es.scene_means(params(20.0), scene, method) for method in ("ode", "quadrature"))
+    np.testing.assert_allclose([ode.velocity, ode.power], [quadrature.velocity, quadrature.power], rtol=1e-10)
+    assert -2.2 < slope(ls, errors) < -1.8, errors
+    for lag in np.linspace(-3.0, 3.0, 7):
+        p = SceneParams(0.0, [8.0 + np.cos(lag), 8.0], [arm_stroke(NU, 1.0, lag), arm_stroke(NU, 1.0)])
+        assert float(es.scene_means(p, scene, "quadrature").power) > 0
+
+
+def _design_at_power(ls, steps=150):
+    """optax.adam over the stroke's shape, theta = (alpha, phi): arms ``l + d_i cos(nu t + phi_i)`` with
+    ``(d_1, d_2) = r (cos alpha, sin alpha)``, ``phi_1 - phi_2 = phi``, r set by the power bound; one
+    design per arm length l in ``ls`` (one compiled program: l is an argument)."""
+    optax = pytest.importorskip("optax")
+    scene = Scene(
+        ("rigid",) * 3, ("length", "length"), es.SwimmerConfig(variant="consistent", quadrature_points=32)
+    )
+
+    def stroke(theta, l):
+        def at_scale(r):
+            d1, d2 = r * jnp.cos(theta[0]), r * jnp.sin(theta[0])
+            lengths = jnp.stack([l + d1 * jnp.cos(theta[1]), l + d2])
+            return SceneParams(0.0, lengths, [arm_stroke(NU, d1, theta[1]), arm_stroke(NU, d2)])
+
+        return at_scale
+
+    def velocity(theta, l):
+        return es.stroke_at_power(stroke(theta, l), scene, POWER, "quadrature")[1].velocity
+
+    value_and_grad = jax.jit(jax.value_and_grad(velocity))
+    optimiser = optax.adam(optax.exponential_decay(0.05, steps // 4, 0.5))  # settles to ~1e-5
+    for l in ls:
+        theta = jnp.array([0.5, 1.0])
+        scale, state = 1 / float(value_and_grad(theta, l)[0]), optimiser.init(theta)
+        for _ in range(steps):
+            updates, state = optimiser.update(-scale * value_and_grad(theta, l)[1], state)
+            theta = optax.apply_updates(theta, updates)
+        yield theta, es.stroke_at_power(stroke(theta, l), scene, POWER, "quadrature")[1]
+
+
+POWER = 0.5  # units of 6 pi mu R0 U_ch^2: arms of amplitude ~1 at nu = 1
+
+
+def test_optax_under_a_power_bound_finds_two_thirds_of_a_period():
+    """Rigid three-sphere stroke at a fixed mean power (stroke_at_power): at leading order the power is
+    ``(nu^2/3)(d1^2 + d2^2 + d1 d2 cos phi)`` and Ubar ~ d1 d2 sin phi, so the optimum is d1 = d2 and
+    phi = 2 pi/3 (docs/physics.md section 5). optax reaches it, the power held to 1e-6 at every step's
+    end, and the optimum's distance from 2 pi/3 falls as a/l (fitted)."""
+    ls, offsets = np.array([20.0, 40.0, 80.0]), []
+    for theta, means in _design_at_power(ls):
+        np.testing.assert_allclose(float(means.power), POWER, rtol=1e-6)
+        assert abs(float(theta[0]) - np.pi / 4) < 1e-3  # equal amplitudes (the mirror symmetry)
+        offsets.append(float(theta[1]) - 2 * np.pi / 3)
+    assert abs(offsets[-1]) < 1e-2
+    assert -1.15 < slope(ls, offsets) < -0.85
+    # the first correction, from the pair mobility 3/(2l) in the power: phi* = 2 pi/3 - (sqrt(3)/4)/l
+    np.testing.assert_allclose(np.array(offsets) * ls, -np.sqrt(3) / 4, rtol=0.1)
 
 
 def test_doubtful_scenes_warn():

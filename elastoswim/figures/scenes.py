@@ -1,4 +1,5 @@
-"""Three-sphere scenes: a passive spring arm against frequency, and what one elastic sphere adds.
+"""Three-sphere scenes: a passive spring arm against frequency, what one elastic sphere adds, and the best
+stroke at a fixed power.
 
 Left: one active arm ``l + d cos(nu t)`` and one passive spring (relaxation time tau), Ubar against
 ``nu tau`` (points: the scene's ODE at two separations l) beside Montino & DeSimone's leading-order law
@@ -7,6 +8,10 @@ Right: what an elastic sphere (variant "consistent", at the rear or in the middl
 with arms ``10 + cos(nu t + phi_i)`` and ``12 + cos(nu t + phi_i)``, against eps: in phase (a reciprocal
 stroke: the rigid spheres do not move, the elastic scene swims at O(eps)) and a quarter period apart
 (the elastic sphere changes Golestanian's Ubar at O(eps)); dotted: slope 1 (docs/physics.md section 5).
+Third: three rigid spheres, equal arms ``l + d cos(nu t + phi_i)`` scaled to one mean power
+(``stroke_at_power``), Ubar against the phase lag, divided by its value at a quarter period (points: the
+scene's quadrature at l = 20 and 80), beside the leading-order law ``2 sin(phi)/(2 + cos(phi))`` (line):
+the best stroke is two thirds of a period (dashed), less ``(sqrt(3)/4)/l``.
 """
 
 from __future__ import annotations
@@ -71,11 +76,35 @@ def elastic_panel(ax, quick: bool) -> None:
     ax.legend(fontsize=7)
 
 
+def power_panel(ax, quick: bool) -> None:
+    scene = es.Scene(("rigid",) * 3, ("length", "length"), es.SwimmerConfig(variant="consistent"))
+    lags = np.linspace(0.2, np.pi - 0.2, 7 if quick else 25)
+    for l, marker in ((20.0, "o"), (80.0, "s")):
+
+        def ubar(lag, l=l):
+            def stroke(r):
+                lengths = jnp.stack([l + r * jnp.cos(lag), l + r])
+                return es.SceneParams(0.0, lengths, [es.arm_stroke(1.0, r, lag), es.arm_stroke(1.0, r)])
+
+            return es.stroke_at_power(stroke, scene, 0.5, "quadrature")[1].velocity
+
+        got = np.asarray(jax.vmap(ubar)(jnp.asarray([*lags, np.pi / 2])))
+        ax.plot(lags, got[:-1] / got[-1], marker, ms=4, label=f"scene, l = {l:g}")
+    fine = np.linspace(0.05, np.pi - 0.05, 200)
+    ax.plot(fine, 2 * np.sin(fine) / (2 + np.cos(fine)), "k-", lw=1, label="leading order")
+    ax.axvline(2 * np.pi / 3, color="k", ls="--", lw=0.8)
+    ax.set_xlabel(r"phase lag $\phi_1 - \phi_2$")
+    ax.set_ylabel(r"$\bar U$ at fixed power / at $\pi/2$")
+    ax.set_title("best stroke at a fixed power: 2\u03c0/3")
+    ax.legend(fontsize=8)
+
+
 def main(argv=None) -> None:
     args = parse_args(__doc__.splitlines()[0], argv)
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, (left, right, third) = plt.subplots(1, 3, figsize=(16, 4.2))
     spring_panel(left, args.quick)
     elastic_panel(right, args.quick)
+    power_panel(third, args.quick)
     fig.tight_layout()
     save(fig, args.out / "scenes.png")
 
