@@ -14,6 +14,7 @@ from ._validate import Float64Required as Float64Required
 from ._validate import ModelError as ModelError
 from ._validate import ModelWarning as ModelWarning
 from .choose import MethodChoice as MethodChoice
+from .choose import choose_for_grid as choose_for_grid
 from .choose import choose_method as choose_method
 from .couplings import sphere_velocities as sphere_velocities
 from .cycle import METHODS as METHODS
@@ -66,6 +67,7 @@ from .sphere import aspect_ratio as aspect_ratio
 from .sphere import sphere_velocity as sphere_velocity
 from .sweep import grid_params as grid_params
 from .sweep import sweep as sweep
+from .sweep import sweep_mean_velocity as sweep_mean_velocity
 
 __version__ = "0.1.0"
 VARIANTS = tuple(constants.VARIANTS)  # of the fields; the swimmer has SWIMMER_VARIANTS
@@ -102,6 +104,7 @@ __all__ = [
     "arm_stroke",
     "as_swimmer",
     "aspect_ratio",
+    "choose_for_grid",
     "choose_method",
     "constants",
     "faxen",
@@ -134,4 +137,5 @@ __all__ = [
     "surface_radius",
     "surface_shape_term",
     "sweep",
+    "sweep_mean_velocity",
 ]

@@ -60,12 +60,13 @@ from functools import partial
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from . import full_order
 from ._validate import ModelWarning
 from .cycle import METHODS, mean_velocity
 from .dynamics import prescribed_separation
-from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams
+from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams, params_leaf, with_leaves
 from .rigid_pair import first_reflection_error_near
 from .scene import (
     Scene,
@@ -121,10 +122,13 @@ def choose_method(
     config: SwimmerConfig | Scene = SwimmerConfig(),
     *,
     relative: bool = True,
+    at_least: tuple | None = None,
 ) -> MethodChoice:
     """The cheapest ``(method, order)`` whose *estimated* error against the reference is <= ``tol``
     (relative to |Ubar| by default); for a scene, ``params`` a ``SceneParams`` and ``config`` its ``Scene``
-    (then ``MethodChoice.config`` is the chosen ``Scene``). The estimates bound the actual errors (tested over a grid); with
+    (then ``MethodChoice.config`` is the chosen ``Scene``). ``at_least`` (a key of ``estimates``, the
+    swimmer's): candidates before it in the search order (``candidate_rank``) are passed over, as
+    ``choose_for_grid`` needs. The estimates bound the actual errors (tested over a grid); with
     force actuation the bound on what method "stroke" leaves overstates by up to ~50x (module
     docstring), so a cheaper candidate whose actual error is within that factor below ``tol`` can be
     passed over; with length actuation the estimates are tight. Eager: call it for a representative
@@ -134,7 +138,10 @@ def choose_method(
     if not tol > 0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
     if isinstance(params, SceneParams):
+        if at_least is not None:
+            raise ValueError("choose_method: at_least is the swimmer's (a scene's candidates differ)")
         return _choose_for_scene(params, tol, config, relative)
+    floor = candidate_rank(at_least) if at_least is not None else None
     if not isinstance(config, SwimmerConfig):
         raise TypeError("config must be a SwimmerConfig")
     top = config.order
@@ -180,6 +187,8 @@ def choose_method(
     orders = (top,) if config.variant == "calibrated" else range(top + 1)  # fitted at order 3 only
     for method in METHODS[:-1]:
         for k in orders:
+            if floor is not None and candidate_rank((method, k)) < floor:
+                continue
             if k not in values[method]:
                 values[method][k] = ubar(method, order=k)
             estimate = (abs(values[method][k] - stroke) + remainder) / scale
@@ -189,12 +198,78 @@ def choose_method(
     for setting, changes, error, value in _ode_candidates(
         partial(ubar, "ode"), lambda: reference_velocity(params, config)
     ):
-        estimates[("ode", top, *setting)] = error / scale
-        if error / scale <= tol:
+        key = ("ode", top, *setting)
+        estimates[key] = error / scale
+        if error / scale <= tol and (floor is None or candidate_rank(key) >= floor):
             return chosen("ode", changes, error / scale, value)
     best = _most_accurate(estimates, tol)
     changes = candidate_changes(best)
     return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
+
+
+def candidate_rank(key: tuple) -> tuple:
+    """A swimmer candidate's place in ``choose_method``'s search order, cheapest first: the three cheap
+    methods by ``METHODS`` and order, then the ODE's constant steps by their count, then its adaptive
+    tolerances from loose to tight."""
+    method, order, *rest = key
+    if not rest:
+        return (METHODS.index(method), order, 0.0)
+    if rest[0] == "constant":
+        return (len(METHODS) - 1, 0, float(rest[1]))
+    return (len(METHODS), 0, -math.log10(rest[0]))
+
+
+def grid_corners(params: SwimmerParams, grid) -> list[SwimmerParams]:
+    """``params`` at every corner of a sweep's grid (``sweep.grid_params``): each scalar axis at its
+    smallest and largest value, an array axis (such as ``"forcing.sin"``) at its first and last entry."""
+    ends = []
+    for name, values in grid.items():
+        values = np.asarray(values, dtype=params_leaf(params, name).dtype)
+        pair = (values.min(), values.max()) if values.ndim == 1 else (values[0], values[-1])
+        ends.append([(name, v) for v in {np.asarray(v).tobytes(): v for v in pair}.values()])
+    corners = []
+    for corner in itertools.product(*ends):
+        names = [name for name, _ in corner]
+        corners.append(with_leaves(params, names, [jnp.asarray(v) for _, v in corner]))
+    return corners
+
+
+def choose_for_grid(
+    params: SwimmerParams, grid, tol: float, config: SwimmerConfig = SwimmerConfig(), *, relative: bool = True
+) -> MethodChoice:
+    """One ``(method, config)`` for a whole sweep: ``choose_method`` at every corner of the grid
+    (``grid_corners``), each corner asked again for at least the most demanding choice so far
+    (``candidate_rank``), until every corner accepts the same candidate, so its estimate meets ``tol``
+    at each corner. The returned choice is the worst corner's (its ``estimate``, ``value`` and
+    ``estimates``), with each model error the largest over the corners. Assumes the corners are the
+    hardest points (the errors are monotone along each axis), as they are over eps, L and nu."""
+    corners = grid_corners(params, grid)
+    key = None
+    while True:
+        with warnings.catch_warnings():  # the model errors are reported once, from the final choice
+            warnings.simplefilter("ignore", ModelWarning)
+            choices = [choose_method(p, tol, config, relative=relative, at_least=key) for p in corners]
+        keys = [choice_key(choice) for choice in choices]
+        demanding = max(keys, key=candidate_rank)
+        if all(k == demanding for k in keys):
+            break
+        key = demanding
+    worst = max(choices, key=lambda choice: choice.estimate)
+    model_errors = {
+        name: max(choice.model_errors.get(name, 0.0) for choice in choices) for name in worst.model_errors
+    }
+    _warn_model_errors(worst.estimate, model_errors, tol)
+    return replace(worst, model_errors=model_errors)
+
+
+def choice_key(choice: MethodChoice) -> tuple:
+    """The ``estimates`` key of a swimmer choice."""
+    config = choice.config
+    if choice.method != "ode":
+        return (choice.method, config.order)
+    if config.step == "constant":
+        return ("ode", config.order, "constant", config.steps_per_cycle)
+    return ("ode", config.order, config.rtol)
 
 
 def _most_accurate(estimates: dict, tol: float):

@@ -158,17 +158,16 @@ def _sweep(args) -> int:
     try:
         params = es.SwimmerParams(max(axes["eps"]), min(axes["L"]), es.Sinusoid(min(axes["forcing.nu"])))
         config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
-        # --method auto: chosen at the hardest corner (largest eps, smallest L and nu), used everywhere
-        method, config, estimate = _method(args, params, config)
         size = len(axes["eps"]) * len(axes["L"]) * len(axes["forcing.nu"])
         chunk = args.chunk_size if args.chunk_size is not None else max(-(-size // 10), 1)
-        ubar = es.sweep(
-            lambda p: es.mean_velocity(p, method, config),
-            params,
-            axes,
-            chunk_size=chunk,
-            progress=not args.json,
-        )
+        options = dict(chunk_size=chunk, progress=not args.json)
+        estimate = None
+        if args.method == "auto":  # one choice meeting --tol at every corner of the grid
+            ubar, choice = es.sweep_mean_velocity(params, axes, args.tol, config, **options)
+            method, config, estimate = choice.method, choice.config, choice.estimate
+        else:
+            method = args.method
+            ubar = es.sweep(lambda p: es.mean_velocity(p, method, config), params, axes, **options)
     except (ValueError, TypeError) as error:
         return _fail("sweep", error)
     result = {

@@ -12,11 +12,16 @@ and gets the full result back (docs/howto/devices.md).
 vmap of an adaptive solve runs every member of a chunk until its slowest finishes (a batched while loop
 stops when all its members do), so a sweep over very different stiffness (e.g. nu over decades) is
 cheaper in chunks, grouped by difficulty.
+
+``sweep_mean_velocity(params, grid, tol)`` is the sweep of Ubar at a requested tolerance: it picks the
+cheapest method and config that meet it at every corner of the grid (``choose.choose_for_grid``; the
+ODE's constant steps where they suffice, at a few microseconds a point), says which, and sweeps it.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from functools import lru_cache
 
@@ -29,7 +34,9 @@ from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 from ._progress import Progress
 from ._validate import ModelError, readable, require_float64
-from .params import SwimmerParams, leaf_at, params_leaf
+from .choose import MethodChoice, choose_for_grid
+from .cycle import mean_velocity
+from .params import SwimmerConfig, SwimmerParams, leaf_at, params_leaf
 
 AXIS = "sweep"
 
@@ -173,3 +180,46 @@ def sweep(
             bar.update(i + 1)
     result = outputs[0] if chunks == 1 else jax.tree.map(lambda *xs: jnp.concatenate(xs), *outputs)
     return jax.tree.map(lambda x: x[:size].reshape(*shape, *x.shape[1:]), result)
+
+
+@readable
+def sweep_mean_velocity(
+    params: SwimmerParams,
+    grid: Mapping[str, Sequence[float]],
+    tol: float,
+    config: SwimmerConfig = SwimmerConfig(),
+    *,
+    relative: bool = True,
+    chunk_size: int | None = None,
+    progress: bool = False,
+    devices: Sequence | None = None,
+) -> tuple[jax.Array, MethodChoice]:
+    """Ubar over a grid at the requested tolerance ``tol`` (relative to |Ubar| unless ``relative=False``):
+    ``(ubar, choice)``, ``ubar`` with the grid's shape and ``choice`` the ``MethodChoice`` used for every
+    point (``choose.choose_for_grid``: its estimate is the worst corner's). With ``progress`` the choice
+    is printed on stderr before the sweep's bar. The other arguments are ``sweep``'s."""
+    choice = choose_for_grid(params, grid, tol, config, relative=relative)
+    if progress and jax.process_index() == 0:
+        print(f"sweep: {describe(choice)}", file=sys.stderr, flush=True)
+    method, chosen = choice.method, choice.config
+    ubar = sweep(
+        lambda p: mean_velocity(p, method, chosen),
+        params,
+        grid,
+        chunk_size=chunk_size,
+        progress=progress,
+        devices=devices,
+    )
+    return ubar, choice
+
+
+def describe(choice: MethodChoice) -> str:
+    """One line: the method, its settings and the estimated error of a ``MethodChoice``."""
+    config = choice.config
+    if choice.method != "ode":
+        setting = f"order {config.order}"
+    elif config.step == "constant":
+        setting = f"{config.steps_per_cycle} constant {config.solver} steps per cycle"
+    else:
+        setting = f"{config.solver}, rtol {config.rtol:g}"
+    return f"method {choice.method!r} ({setting}), estimated error {choice.estimate:.1e}"

@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import warnings
 
 import jax
 import jax.numpy as jnp
@@ -13,6 +14,7 @@ import numpy as np
 import pytest
 
 import elastoswim as es
+from elastoswim.choose import candidate_rank, choice_key
 from elastoswim.sweep import grid_params
 
 CLOSED = es.SwimmerConfig(variant="consistent")
@@ -172,3 +174,29 @@ def test_sharded_over_four_devices_equals_unsharded():
     paper_closed = es.sweep(lambda p: es.mean_velocity(p, "closed", es.SwimmerConfig()), BASE, grid)
     np.testing.assert_allclose(data["closed"][0], paper_closed, rtol=1e-14)
     np.testing.assert_allclose(data["ode"][1], es.sweep(ode, BASE, grid), rtol=1e-14)
+
+
+def test_a_sweep_at_a_tolerance_meets_it_everywhere():
+    """sweep_mean_velocity picks one method for the grid that meets tol at every corner (each corner asked
+    for at least the most demanding choice), and inside the grid too: against the reference ODE on a finer
+    grid, with the chosen config; the choice is never below the at_least it was asked for."""
+    template = es.SwimmerParams(0.1, 10.0, es.Sinusoid(4.0))
+    config, tol = es.SwimmerConfig(variant="consistent"), 1e-7
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", es.ModelWarning)
+        ubar, choice = es.sweep_mean_velocity(template, {"eps": [0.02, 0.2], "L": [5.0, 40.0]}, tol, config)
+    assert choice.estimate <= tol
+    fine = {"eps": [0.02, 0.08, 0.2], "L": [5.0, 12.0, 40.0]}
+    got = es.sweep(lambda p: es.mean_velocity(p, choice.method, choice.config), template, fine)
+    reference = es.sweep(
+        lambda p: es.mean_velocity(p, "ode", config.replace(solver="dopri8", rtol=1e-13, atol=1e-16)),
+        template,
+        fine,
+    )
+    assert float(np.max(np.abs(np.asarray(got) / np.asarray(reference) - 1))) <= tol
+    np.testing.assert_array_equal(ubar, np.asarray(got)[::2, ::2])  # the corners, the same program
+    floor = ("ode", 3, "constant", 32)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", es.ModelWarning)
+        again = es.choose_method(template, 1e-2, config, at_least=floor)
+    assert candidate_rank(choice_key(again)) >= candidate_rank(floor)
