@@ -282,12 +282,17 @@ def cycle_mean_sensitivities(params: SwimmerParams, config: SwimmerConfig, paths
         return tuple(z[i : i + SENSITIVITY_PIECE] for i in range(0, z.size, SENSITIVITY_PIECE))
 
     # Linearised once per right-hand side, the linear map then applied column by column: tracing a jvp
-    # per column made the programs' tracing, not XLA, most of a compile (15 s of 23 s at 4 columns), and
-    # a vmap over the columns runs 2-3x slower on the CPU than scalar code.
+    # per column made the programs' tracing, not XLA, most of a compile (15 s of 23 s at 4 columns). For a
+    # few columns scalar code runs faster on the CPU than a vmap over them (1.1 against 1.5 ms at 2);
+    # beyond SENSITIVITY_ENTRIES the vmap wins both ways, one trace of the linear map (11 columns,
+    # consistent length actuation: compile 19 -> 4.8 s, solve 24 -> 11 ms).
     def rhs(tau, z):
         z = jnp.concatenate(z)
         primal, linear = jax.linearize(lambda y, th: rhs_of(tau, y, th), z[:2], flat)
-        columns = [linear(z[2 + 2 * i : 4 + 2 * i], basis[i]) for i in range(k)]
+        if k <= SENSITIVITY_ENTRIES:
+            columns = [linear(z[2 + 2 * i : 4 + 2 * i], basis[i]) for i in range(k)]
+        else:  # one trace of the linear map for many columns: the compile stays that of a few
+            columns = [jax.vmap(linear)(z[2:].reshape(k, 2), basis).reshape(-1)]
         return pieces(jnp.concatenate([primal, *columns]))
 
     period = params.forcing.period
