@@ -255,6 +255,8 @@ def solve_cycles(params: SwimmerParams, config: SwimmerConfig):
 
 # Numbers per array of the sensitivity equations' state (cycle_mean_sensitivities).
 SENSITIVITY_PIECE = 8
+# Columns of the sensitivity equations applied one by one; more go through one vmap.
+SCALAR_COLUMNS = 2
 
 
 def cycle_mean_sensitivities(params: SwimmerParams, config: SwimmerConfig, paths: tuple[str, ...]):
@@ -281,15 +283,16 @@ def cycle_mean_sensitivities(params: SwimmerParams, config: SwimmerConfig, paths
     def pieces(z):
         return tuple(z[i : i + SENSITIVITY_PIECE] for i in range(0, z.size, SENSITIVITY_PIECE))
 
-    # Linearised once per right-hand side, the linear map then applied column by column: tracing a jvp
-    # per column made the programs' tracing, not XLA, most of a compile (15 s of 23 s at 4 columns). For a
-    # few columns scalar code runs faster on the CPU than a vmap over them (1.1 against 1.5 ms at 2);
-    # beyond SENSITIVITY_ENTRIES the vmap wins both ways, one trace of the linear map (11 columns,
-    # consistent length actuation: compile 19 -> 4.8 s, solve 24 -> 11 ms).
+    # Linearised once per right-hand side, the linear map then applied to the columns: tracing a jvp per
+    # column made the programs' tracing, not XLA, most of a compile (15 s of 23 s at 4 columns). Up to
+    # SCALAR_COLUMNS they are applied one by one (scalar code: faster on the CPU, 1.1 against 1.5 ms at
+    # 2), beyond it by one vmap, traced once (4 columns under consistent length actuation: compile 6.1 ->
+    # 3.9 s, solve 1.8 -> 1.1 ms; 11 columns: 19 -> 4.8 s, 24 -> 11 ms; under force actuation's light
+    # right-hand side the vmap's solve is ~1.5x slower at 4).
     def rhs(tau, z):
         z = jnp.concatenate(z)
         primal, linear = jax.linearize(lambda y, th: rhs_of(tau, y, th), z[:2], flat)
-        if k <= SENSITIVITY_ENTRIES:
+        if k <= SCALAR_COLUMNS:
             columns = [linear(z[2 + 2 * i : 4 + 2 * i], basis[i]) for i in range(k)]
         else:  # one trace of the linear map for many columns: the compile stays that of a few
             columns = [jax.vmap(linear)(z[2:].reshape(k, 2), basis).reshape(-1)]
