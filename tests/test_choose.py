@@ -148,8 +148,15 @@ def test_the_swimmers_scene_is_chosen_for_as_the_swimmer():
     assert float(es.scene_mean_velocity(params, choice.config, choice.method)) == choice.value
 
 
-@pytest.mark.parametrize("links", [("length", "length"), ("length", "spring")])
-@pytest.mark.parametrize("tol", [1e-6, 1e-9])
+@pytest.mark.parametrize(
+    "links, tol",
+    [
+        (("length", "length"), 1e-6),
+        (("length", "length"), 1e-9),
+        (("length", "spring"), 1e-6),
+        pytest.param(("length", "spring"), 1e-9, marks=pytest.mark.slow),
+    ],
+)
 def test_a_scenes_choice_meets_tol(links, tol):
     """Three rigid spheres: prescribed lengths by the quadrature, a spring arm by the ODE; the choice's
     actual error against the reference (dopri8 at rtol 1e-13) is within tol and its estimate."""

@@ -79,7 +79,7 @@ def elastic_panel(ax, quick: bool) -> None:
 def power_panel(ax, quick: bool) -> None:
     scene = es.Scene(("rigid",) * 3, ("length", "length"), es.SwimmerConfig(variant="consistent"))
     lags = np.linspace(0.2, np.pi - 0.2, 7 if quick else 25)
-    for l, marker in ((20.0, "o"), (80.0, "s")):
+    for l, marker in ((20.0, "o"),) if quick else ((20.0, "o"), (80.0, "s")):
 
         def ubar(lag, l=l):
             def stroke(r):
