@@ -131,7 +131,8 @@ def test_second_derivatives_agree_across_the_adjoints_that_support_them():
 
 def test_a_nested_forcings_leaves_are_differentiated():
     """A forcing inside another (``Negated``): the rule finds the inner leaves (a rule that looked one
-    level deep returned zero for them), in both branches, and equals the forcing written out."""
+    level deep failed on them alone and returned zero for them beside eps), in both branches, and equals
+    the forcing written out."""
     inner = es.Fourier(10.0, jnp.array([0.1, 0.0, 0.05]), jnp.array([0.9, 0.2, 0.0]))
     written_out = es.Fourier(10.0, -inner.cos, -inner.sin)
     config = C(step="constant", steps_per_cycle=16)  # the rule is the same; constant steps compile faster
@@ -143,6 +144,9 @@ def test_a_nested_forcings_leaves_are_differentiated():
         expected = jax.grad(lambda f: es.mean_velocity(es.SwimmerParams(0.1, 10.0, f), "ode", config))(plain)
         assert float(jnp.max(jnp.abs(grad.inner.nu))) > 0
         np.testing.assert_allclose(grad.inner.nu, expected.nu, rtol=1e-10)
+        # with eps differentiated too (the rule had then found eps alone: a silent zero for the rest)
+        whole = jax.grad(lambda p: es.mean_velocity(p, "ode", config))(es.SwimmerParams(0.1, 10.0, negated))
+        np.testing.assert_allclose(whole.forcing.inner.nu, grad.inner.nu, rtol=1e-10)
         for name in ("amplitude",) if isinstance(plain, es.Sinusoid) else ("cos", "sin"):
             np.testing.assert_allclose(
                 getattr(grad.inner, name), -getattr(expected, name), rtol=1e-10, atol=1e-14
