@@ -141,7 +141,7 @@ def choose_method(
         if at_least is not None:
             raise ValueError("choose_method: at_least is the swimmer's (a scene's candidates differ)")
         return _choose_for_scene(params, tol, config, relative)
-    floor = candidate_rank(at_least) if at_least is not None else None
+    floor = candidate_rank(at_least) if at_least is not None else ()  # () precedes every rank
     if not isinstance(config, SwimmerConfig):
         raise TypeError("config must be a SwimmerConfig")
     top = config.order
@@ -187,7 +187,7 @@ def choose_method(
     orders = (top,) if config.variant == "calibrated" else range(top + 1)  # fitted at order 3 only
     for method in METHODS[:-1]:
         for k in orders:
-            if floor is not None and candidate_rank((method, k)) < floor:
+            if candidate_rank((method, k)) < floor:
                 continue
             if k not in values[method]:
                 values[method][k] = ubar(method, order=k)
@@ -200,7 +200,7 @@ def choose_method(
     ):
         key = ("ode", top, *setting)
         estimates[key] = error / scale
-        if error / scale <= tol and (floor is None or candidate_rank(key) >= floor):
+        if error / scale <= tol and candidate_rank(key) >= floor:
             return chosen("ode", changes, error / scale, value)
     best = _most_accurate(estimates, tol)
     changes = candidate_changes(best)
@@ -226,6 +226,7 @@ def grid_corners(params: SwimmerParams, grid) -> list[SwimmerParams]:
     for name, values in grid.items():
         values = np.asarray(values, dtype=params_leaf(params, name).dtype)
         pair = (values.min(), values.max()) if values.ndim == 1 else (values[0], values[-1])
+        # one end where they coincide (a single value): keyed by their bytes, so arrays compare too
         ends.append([(name, v) for v in {np.asarray(v).tobytes(): v for v in pair}.values()])
     corners = []
     for corner in itertools.product(*ends):
@@ -301,27 +302,24 @@ def _ode_candidates(ubar, reference):
     asked for: constant tsit5 steps (cheapest below the quadratures on the accuracy-cost chart) by step
     doubling, then the adaptive tolerances by tightening (the last against ``reference()``).
     ``ubar(**changes)`` is the ODE's Ubar with the config changes; ``error`` is absolute."""
-    constant = {}
-    for n in CONSTANT_STEPS:
-        for m in (n, 2 * n):
-            if m not in constant:
-                constant[m] = ubar(**_constant(m))
-        yield ("constant", n), _constant(n), ODE_SAFETY * abs(constant[n] - constant[2 * n]), constant[n]
+    for (n,), changes, error, value in _by_doubling(ubar, CONSTANT_STEPS, _constant):
+        yield ("constant", n), changes, error, value
     ode = {r: ubar(rtol=r, atol=r * ODE_ATOL_RATIO) for r in ODE_RTOLS}
     ode[REFERENCE["rtol"]] = reference()
     for r, tighter in itertools.pairwise([*ODE_RTOLS, REFERENCE["rtol"]]):
         yield (r,), dict(rtol=r, atol=r * ODE_ATOL_RATIO), ODE_SAFETY * abs(ode[r] - ode[tighter]), ode[r]
 
 
-def _quadrature_candidates(ubar):
-    """``(setting, changes, error, value)`` of a scene's quadrature at 16 ... 256 points per period, its
-    error by doubling the points (spectral: the difference bounds the coarser rule's error)."""
+def _by_doubling(ubar, counts, changes_of):
+    """``((n,), changes, error, value)`` for each resolution n of ``counts`` (steps or points per period),
+    cheapest first and computed when asked for: ``ubar(**changes_of(n))`` with its error by doubling n,
+    ``ODE_SAFETY |U(n) - U(2n)|`` (absolute)."""
     values = {}
-    for n in SCENE_QUADRATURE_POINTS:
+    for n in counts:
         for m in (n, 2 * n):
             if m not in values:
-                values[m] = ubar(quadrature_points=m)
-        yield (n,), dict(quadrature_points=n), ODE_SAFETY * abs(values[n] - values[2 * n]), values[n]
+                values[m] = ubar(**changes_of(m))
+        yield (n,), changes_of(n), ODE_SAFETY * abs(values[n] - values[2 * n]), values[n]
 
 
 def _choose_for_scene(params: SceneParams, tol: float, scene: Scene, relative: bool) -> MethodChoice:
@@ -344,7 +342,9 @@ def _choose_for_scene(params: SceneParams, tol: float, scene: Scene, relative: b
             return float(scene_mean_velocity(params, scene.replace(model=model.replace(**changes)), method))
 
     if "quadrature" in scene_methods(scene):
-        method, candidates = "quadrature", _quadrature_candidates(partial(ubar, "quadrature"))
+        # spectral: the difference of n and 2n points bounds the error of n
+        candidates = _by_doubling(partial(ubar, "quadrature"), SCENE_QUADRATURE_POINTS, _points)
+        method = "quadrature"
     else:
         method = "ode"
         candidates = _ode_candidates(partial(ubar, "ode"), lambda: ubar("ode", **REFERENCE))
@@ -422,6 +422,10 @@ def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
     if measured is not None:  # the full solution's verdict, where its table reaches
         errors["full order"] = measured
     return errors
+
+
+def _points(points: int) -> dict:
+    return dict(quadrature_points=points)
 
 
 def _constant(steps: int) -> dict:

@@ -321,10 +321,10 @@ def evaluate_monomials(table: Monomials, f, separation, eps):
             groups.setdefault((k - n, n), {})[m] = c
     if not groups:
         return out
-    powers = {"f": _Powers(f), "s": _Powers(eps * f)}
+    of_f, of_s = _Powers(f), _Powers(eps * f)
     inverse = 1 / separation if any(m < 0 for terms in groups.values() for m in terms) else None
     for (a, b), terms in sorted(groups.items()):
-        out = out + powers["f"][a] * powers["s"][b] * _laurent(terms, separation, inverse)
+        out = out + of_f[a] * of_s[b] * _laurent(terms, separation, inverse)
     return out
 
 

@@ -183,8 +183,11 @@ class SceneParams(eqx.Module):
         ]
 
 
-def _check(params: SceneParams, scene: Scene, where: str) -> None:
-    """The drives match the links (types are structure: checked eagerly), in float64."""
+def _check(params: SceneParams, scene: Scene, where: str, method: str = "ode", methods=("ode",)) -> None:
+    """The method is one the scene takes, the drives match the links (types are structure: checked
+    eagerly), in float64."""
+    if method not in methods:
+        raise ValueError(f"{where}: method must be one of {methods} for this scene, got {method!r}")
     if len(params.drives) != len(scene.links):
         raise ValueError(f"SceneParams has {len(params.drives)} drives for {len(scene.links)} links")
     for i, (kind, drive) in enumerate(zip(scene.links, params.drives, strict=True)):
@@ -450,21 +453,13 @@ def scene_mean_velocity(params: SceneParams, scene: Scene, method: str = "ode") 
     whose lengths are all prescribed. jit-compiled once per scene, method and shapes; works under
     ``jax.grad`` and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the
     centroid's). The swimmer's scene runs ``mean_velocity`` itself (``as_swimmer``)."""
-    _check(params, scene, "scene_mean_velocity")
-    if method not in scene_methods(scene):
-        raise ValueError(
-            f"scene_mean_velocity: method must be one of {scene_methods(scene)} for this scene, got {method!r}"
-        )
+    _check(params, scene, "scene_mean_velocity", method, scene_methods(scene))
     if is_swimmer(scene):
-        return mean_velocity(*_swimmer_call(params, scene, method))
+        swimmer, config = as_swimmer(params, scene)
+        return mean_velocity(swimmer, method, config)
     (ubar,) = _scene_means(params, scene, method, False)
     _warn(params, scene, "scene_mean_velocity")
     return ubar
-
-
-def _swimmer_call(params: SceneParams, scene: Scene, method: str = "ode"):
-    swimmer, config = as_swimmer(params, scene)
-    return swimmer, method, config
 
 
 def elastic_peak(params: SceneParams, scene: Scene) -> float:
@@ -533,10 +528,7 @@ def scene_means(params: SceneParams, scene: Scene, method: str = "ode") -> Scene
     swimmer's scene by the scene engine: its "ode" and, with a length link, "quadrature"; its velocity
     then equals the swimmer's program to round-off). For a stroke of least power, or a design under a
     power bound."""
-    _check(params, scene, "scene_means")
-    methods = _engine_methods(scene)
-    if method not in methods:
-        raise ValueError(f"scene_means: method must be one of {methods} for this scene, got {method!r}")
+    _check(params, scene, "scene_means", method, _engine_methods(scene))
     if scene.model.variant == "calibrated" or scene.model.far_field:
         raise ValueError("scene_means: the scene engine has no variant 'calibrated' or far_field")
     ubar, power = _scene_means(params, scene, method, True)
@@ -560,7 +552,7 @@ def simulate_scene(params: SceneParams, scene: Scene) -> SceneTrajectory:
     per period (jit-compiled once per scene and shapes)."""
     _check(params, scene, "simulate_scene")
     if is_swimmer(scene):
-        swimmer, _, config = _swimmer_call(params, scene)
+        swimmer, config = as_swimmer(params, scene)
         trajectory = _from_swimmer(simulate(swimmer, config), config.orientation, swimmer.L)
     else:
         trajectory = _simulate_scene(params, scene)

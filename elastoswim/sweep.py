@@ -201,9 +201,8 @@ def sweep_mean_velocity(
     choice = choose_for_grid(params, grid, tol, config, relative=relative)
     if progress and jax.process_index() == 0:
         print(f"sweep: {describe(choice)}", file=sys.stderr, flush=True)
-    method, chosen = choice.method, choice.config
     ubar = sweep(
-        lambda p: mean_velocity(p, method, chosen),
+        _mean_velocity_of(choice.method, choice.config),
         params,
         grid,
         chunk_size=chunk_size,
@@ -211,6 +210,13 @@ def sweep_mean_velocity(
         devices=devices,
     )
     return ubar, choice
+
+
+@lru_cache
+def _mean_velocity_of(method: str, config: SwimmerConfig) -> Callable[[SwimmerParams], jax.Array]:
+    """One function per (method, config), so a repeated sweep reuses its compiled program (``_compiled``
+    is cached by the function)."""
+    return lambda p: mean_velocity(p, method, config)
 
 
 def describe(choice: MethodChoice) -> str:
