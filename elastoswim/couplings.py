@@ -303,29 +303,45 @@ def sliding_shift_monomials(config: SwimmerConfig) -> Monomials:
     ``s int (U_B - U_A)_sliding dt``, as monomials ``{(1, 1, m): c}`` in ``f(t) - f(0)`` at fixed L (the
     sliding terms are linear in df/dt). It survives the small-stroke limit (O(eps), in phase with f),
     and through the pair mobility's slope ``g'(L)`` it drifts L at O(eps/L^2)."""
-    rate_a, rate_b = rate_monomials(config)
-    return merge(rate_b, {key: -c for key, c in rate_a.items()}, config.orientation)
+    return part_monomials(config, "stroke")[1]
 
 
-def evaluate_monomials(table: Monomials, f, separation, eps):
+def evaluate_monomials(table: Monomials, f, separation, eps, powers: SharedPowers | None = None):
     """``sum c eps^n f^k L^m`` (arrays broadcast), as ``f^(k - n) (eps f)^n P(L)``: every velocity term has
     ``k >= n`` (it is f times a function of eps f), so eps = 0 with a large f gives no 0 * inf. The terms
     are grouped by their powers of f and eps f, each group's polynomial in 1/L (and L) by Horner's rule
-    and the powers shared: a few operations per group instead of several per term, which keeps the traced
-    programs (and so their compile times) small."""
+    and the powers shared (``powers``: those of f, eps f and 1/L another table already traced): a few
+    scalar operations per group instead of several per term, which keeps the traced programs (and so
+    their compile times) small, and runs faster on the CPU than the same terms as small arrays."""
     shape = jnp.broadcast_shapes(jnp.shape(f), jnp.shape(separation), jnp.shape(eps))
-    out = jnp.zeros(shape, dtype=jnp.result_type(f, separation, eps, float))
     groups: dict[tuple[int, int], dict[int, Fraction]] = {}
     for (n, k, m), c in table.items():
         if c:
             groups.setdefault((k - n, n), {})[m] = c
     if not groups:
-        return out
-    of_f, of_s = _Powers(f), _Powers(eps * f)
-    inverse = 1 / separation if any(m < 0 for terms in groups.values() for m in terms) else None
-    for (a, b), terms in sorted(groups.items()):
-        out = out + of_f[a] * of_s[b] * _laurent(terms, separation, inverse)
-    return out
+        return jnp.zeros(shape, dtype=jnp.result_type(f, separation, eps, float))
+    powers = SharedPowers(f, separation, eps) if powers is None else powers
+    terms = [
+        powers.of_f[a] * powers.of_s[b] * _laurent(terms, separation, powers)
+        for (a, b), terms in sorted(groups.items())
+    ]
+    value = sum(terms[1:], terms[0])
+    return value if jnp.shape(value) == shape else jnp.broadcast_to(value, shape)
+
+
+class SharedPowers:
+    """The powers of f, eps f and 1/L, each traced once and shared by the tables evaluated at them."""
+
+    def __init__(self, f, separation, eps):
+        self.of_f, self.of_s = _Powers(f), _Powers(eps * f)
+        self.separation = separation
+        self._inverse = None
+
+    @property
+    def inverse(self):
+        if self._inverse is None:
+            self._inverse = 1 / self.separation
+        return self._inverse
 
 
 class _Powers:
@@ -348,23 +364,52 @@ def _horner(coefficients: list[float], x):
     return value
 
 
-def _laurent(terms: dict[int, Fraction], separation, inverse):
+def _laurent(terms: dict[int, Fraction], separation, powers: SharedPowers):
     """``sum_m c_m L^m``: the negative powers by Horner in 1/L, the others in L."""
     low, high = min(min(terms), 0), max(max(terms), 0)
     below = [float(terms.get(-j, 0)) for j in range(1, -low + 1)]  # 1/L, 1/L^2, ...
     above = [float(terms.get(j, 0)) for j in range(high + 1)]  # 1, L, L^2, ...
     value = _horner(above, separation) if high else above[0]
     if below:
-        value = value + inverse * _horner(below, inverse)
+        value = value + powers.inverse * _horner(below, powers.inverse)
     return value
 
 
-def sphere_velocities(f, separation, eps, config: SwimmerConfig, rate=0.0):
+# The parts of the swimmer's velocity a program can ask for, each a combination (of U_A, of U_B), and
+# the stroke's times the orientation s.
+VELOCITY_PARTS = {"A": (1, 0), "B": (0, 1), "midpoint": (Fraction(1, 2), Fraction(1, 2)), "stroke": (-1, 1)}
+
+
+@cache
+def part_monomials(config: SwimmerConfig, part: str) -> tuple[Monomials, Monomials]:
+    """``(forces, rates)``: the tables of one of ``VELOCITY_PARTS``, in f and in df/dt."""
+    a, b = VELOCITY_PARTS[part]
+    scale = config.orientation if part == "stroke" else 1
+    return tuple(
+        merge(merge(table_a, {}, scale * a), merge(table_b, {}, scale * b))
+        for table_a, table_b in (velocity_monomials(config), rate_monomials(config))
+    )
+
+
+def velocity_parts(f, separation, eps, config: SwimmerConfig, parts: tuple[str, ...], rate=None):
+    """``(..., len(parts))``: the swimmer's velocities named in ``parts`` (``VELOCITY_PARTS``: "A", "B",
+    "midpoint" ``(U_A + U_B)/2``, "stroke" ``s (U_B - U_A)``), for force density ``f = f_A = -f_B`` and its
+    time derivative ``rate`` (None: zero; it only matters with sliding in variant "consistent") at
+    separation L. A program evaluates only the parts it uses, each from one table, the powers shared."""
+    powers = SharedPowers(f, separation, eps)
+    values = []
+    for part in parts:
+        forces, rates = part_monomials(config, part)
+        value = evaluate_monomials(forces, f, separation, eps, powers)
+        if rate is not None and rates:
+            value = value + evaluate_monomials(rates, rate, separation, eps)
+        values.append(value)
+    return jnp.stack(values, axis=-1)
+
+
+def sphere_velocities(f, separation, eps, config: SwimmerConfig, rate=None):
     """Axial velocities ``(U_A, U_B)`` (units of U_ch) for force density ``f = f_A = -f_B`` and its time
     derivative ``rate`` at separation L (arrays, broadcast; ``rate`` only matters with sliding in variant
-    "consistent")."""
-    table_a, table_b = velocity_monomials(config)
-    rate_a, rate_b = rate_monomials(config)
-    u_a = evaluate_monomials(table_a, f, separation, eps) + evaluate_monomials(rate_a, rate, separation, eps)
-    u_b = evaluate_monomials(table_b, f, separation, eps) + evaluate_monomials(rate_b, rate, separation, eps)
-    return u_a, u_b
+    "consistent"; None: zero)."""
+    u = velocity_parts(f, separation, eps, config, ("A", "B"), rate)
+    return u[..., 0], u[..., 1]

@@ -32,7 +32,6 @@ Ubar is signed along e_z: positive when the swimmer moves to +z (towards B in th
 from __future__ import annotations
 
 import warnings
-from fractions import Fraction
 from functools import cache, partial
 
 import equinox as eqx
@@ -51,13 +50,15 @@ from ._validate import (
 )
 from .couplings import (
     Monomials,
+    SharedPowers,
     evaluate_monomials,
     far_field,
     merge,
+    part_monomials,
     sliding_shift_monomials,
     sphere_velocities,
     velocity_degree,
-    velocity_monomials,
+    velocity_parts,
 )
 from .dynamics import cycle_mean_sensitivities, cycle_means, driving_force, prescribed_separation
 from .forcing import cycle_mean
@@ -97,10 +98,6 @@ def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
     )
 
 
-def _stroke_rate(table_a: Monomials, table_b: Monomials, orientation: int) -> Monomials:
-    return merge(table_b, {key: -c for key, c in table_a.items()}, orientation)
-
-
 @cache
 def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     """Exact far-field cycle means ``sum c eps^n <f^k> L^m`` as ``{(n, k, m): c}`` (``f = f_A``): of the
@@ -109,20 +106,16 @@ def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     "calibrated" has no far field to take (its powers of 1/L are fitted together): its closed form is the
     fixed-L cycle mean of its whole tables."""
     calibrated = config.variant == "calibrated"
-    table_a, table_b = velocity_monomials(config if calibrated else config.replace(far_field=True))
-    rigid = {
-        key: c
-        for key, c in _stroke_rate(*velocity_monomials(config), config.orientation).items()
-        if key[0] == 0
-    }
-    drift = dict(_stroke_rate(table_a, table_b, config.orientation))
+    tables = config if calibrated else config.replace(far_field=True)
+    rigid = {key: c for key, c in part_monomials(config, "stroke")[0].items() if key[0] == 0}
+    drift = dict(part_monomials(tables, "stroke")[0])
     for (_, _, m1), c1 in rigid.items():  # (0, 1, m1) d/dL times the shift (1, 1, m2): <f (f - f(0))> = <f^2>
         for (_, _, m2), c2 in sliding_shift_monomials(config).items():
             if m1:
                 drift[(1, 2, m1 - 1 + m2)] = drift.get((1, 2, m1 - 1 + m2), 0) + m1 * c1 * c2
     if not calibrated:
         (drift,) = far_field(drift)
-    return merge(table_a, table_b, Fraction(1, 2)), merge(drift, {})
+    return part_monomials(tables, "midpoint")[0], merge(drift, {})
 
 
 def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
@@ -131,36 +124,36 @@ def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
 
 
 def _in_powers_of_f(table: Monomials, eps, separation, degree: int):
-    """``[d_0, ..., d_degree]`` with ``sum c eps^n f^k L^m = sum_k d_k f^k`` (arrays)."""
-    out = [jnp.zeros_like(separation) for _ in range(degree + 1)]
-    for (n, k, m), c in sorted(table.items()):
-        out[k] = out[k] + float(c) * eps**n * separation**m
-    return out
-
-
-def _truncated_product(a, b, degree):
-    return [sum(a[i] * b[j - i] for i in range(j + 1)) for j in range(degree + 1)]
+    """``[d_0, ..., d_degree]`` with ``sum c eps^n f^k L^m = sum_k d_k f^k`` (arrays), each ``d_k`` by
+    ``evaluate_monomials`` (Horner in 1/L, the powers of eps and 1/L shared)."""
+    powers = SharedPowers(1.0, separation, eps)
+    return [
+        evaluate_monomials(
+            {(n, n, m): c for (n, k, m), c in table.items() if k == j}, 1.0, separation, eps, powers
+        )
+        for j in range(degree + 1)
+    ]
 
 
 def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
-    """``[a_0, ..., a_degree]``, ``f = sum_j a_j y^j`` solving ``s (U_B - U_A)(f) = y`` at the rest separation:
-    the reversion of the stroke-rate polynomial ``y = sum_k d_k f^k`` (``d_k = O(eps^(k-1))``, so the
-    truncation at the velocity's degree in f, ``order + 1`` of an asymptotic variant, keeps every term of
-    the model's order in eps). Order by order,
-    ``a_1 = 1/d_1`` and ``a_n = -[y^n] (sum_(k>=2) d_k f^k) / d_1``, whose right side needs only a_1..a_(n-1)."""
-    table_a, table_b = velocity_monomials(config)
-    stroke = _stroke_rate(table_a, table_b, config.orientation)
+    """``P`` with ``P[k][j] = [y^j] f^k`` (1 <= k <= j <= degree; ``P[1]`` is the series itself) of
+    ``f = sum_j a_j y^j`` solving ``s (U_B - U_A)(f) = y`` at the rest separation: the reversion of the
+    stroke-rate polynomial ``y = sum_k d_k f^k`` (``d_0 = 0``; ``d_k = O(eps^(k-1))``, so the truncation at
+    the velocity's degree in f, ``order + 1`` of an asymptotic variant, keeps every term of the model's
+    order in eps). Order by order in y: ``[y^j] f^k = sum_i a_i [y^(j-i)] f^(k-1)`` (i <= j - k + 1, so
+    for k >= 2 only a_1..a_(j-1) enter), then ``a_1 = 1/d_1`` and ``a_j = -sum_(k>=2) d_k [y^j] f^k / d_1``.
+    Each power's coefficients are computed once (O(degree^3) products, the structural zeros skipped)."""
+    stroke = part_monomials(config, "stroke")[0]
     degree = velocity_degree(config)
     d = _in_powers_of_f(stroke, params.eps, params.L, degree)
-    zero = jnp.zeros_like(d[1])
-    series = [zero, 1 / d[1]] + [zero] * (degree - 1)
-    for n in range(2, degree + 1):
-        power, rest = list(series), zero
-        for k in range(2, n + 1):
-            power = _truncated_product(power, series, n)  # f^k as a series in y, through y^n
-            rest = rest + d[k] * power[n]
-        series[n] = -rest / d[1]
-    return series
+    P = {1: {1: 1 / d[1]}}
+    for j in range(2, degree + 1):
+        for k in range(2, j + 1):
+            terms = [P[1][i] * P[k - 1][j - i] for i in range(1, j - k + 2)]
+            P.setdefault(k, {})[j] = sum(terms[1:], terms[0])
+        rest = [d[k] * P[k][j] for k in range(2, j + 1)]
+        P[1][j] = -sum(rest[1:], rest[0]) / d[1]
+    return P
 
 
 def _closed(params, config):
@@ -179,18 +172,18 @@ def _closed(params, config):
             for table in (midpoint, stroke_rate)
         ]
         return means[0], means[1]
-    # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j.
+    # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j, and the
+    # midpoint velocity sum_k w_k f^k = sum_j (sum_k w_k [y^j] f^k) y^j.
     degree = velocity_degree(config)
-    force = _internal_force_series(params, config)
-    power, velocity = (
-        [jnp.ones_like(params.L)] + [jnp.zeros_like(params.L)] * degree,
-        [jnp.zeros_like(params.L)] * (degree + 1),
-    )
-    for w in _in_powers_of_f(midpoint, params.eps, params.L, degree)[1:]:
-        power = _truncated_product(power, force, degree)  # f^k as a series in y
-        velocity = [v + w * q for v, q in zip(velocity, power, strict=True)]
+    powers = _internal_force_series(params, config)
+    w = _in_powers_of_f(midpoint, params.eps, params.L, degree)
     moments = forcing_moments(params, config)
-    ubar = sum(velocity[j] * (-2.0 * config.orientation) ** j * moments[j] for j in range(1, degree + 1))
+    terms = [
+        w[k] * powers[k][j] * (-2.0 * config.orientation) ** j * moments[j]
+        for j in range(1, degree + 1)
+        for k in range(1, j + 1)
+    ]
+    ubar = sum(terms[1:], terms[0])
     return ubar, jnp.zeros_like(ubar)
 
 
@@ -214,8 +207,7 @@ def _quadrature(params, config, along_stroke=False):
             # the leading-order stroke linearised about L (or none), and the sliding surface's O(eps) shift
             separation = params.L - 2 * s * mobility * forcing.integral(t) if along_stroke else params.L
             separation = separation + evaluate_monomials(shift, f - forcing(0.0), params.L, params.eps)
-        u_a, u_b = sphere_velocities(f, separation, params.eps, config, rate)
-        return jnp.stack([(u_a + u_b) / 2, s * (u_b - u_a)])
+        return velocity_parts(f, separation, params.eps, config, ("midpoint", "stroke"), rate)
 
     ubar, drift = cycle_mean(rates, forcing.period, quadrature_points(params, config))
     return ubar, drift if config.actuation == "force" else jnp.zeros_like(drift)

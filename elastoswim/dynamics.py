@@ -18,7 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._validate import readable, require_float64
-from .couplings import sphere_velocities
+from .couplings import velocity_parts
 from .params import CONTACT, SwimmerConfig, SwimmerParams, array_paths, leaf_at, params_leaf, with_leaves
 
 SOLVERS = {
@@ -63,8 +63,8 @@ def prescribed_separation(t, rest, forcing, config: SwimmerConfig):
 
 def _stroke_residual(f, profile, separation, eps, config: SwimmerConfig):
     """``s (U_B - U_A)(f) + 2 s profile``: zero at the internal force of length actuation."""
-    u_a, u_b = sphere_velocities(f, separation, eps, config)
-    return config.orientation * (u_b - u_a + 2 * profile)
+    stroke_rate = velocity_parts(f, separation, eps, config, ("stroke",))[..., 0]
+    return stroke_rate + 2 * config.orientation * profile
 
 
 @partial(jax.custom_jvp, nondiff_argnums=(3,))
@@ -74,10 +74,11 @@ def internal_force(profile, separation, eps, config: SwimmerConfig):
     Differentiated implicitly (``_internal_force_jvp``), not through the iterations."""
 
     def newton(_, f):
-        def residual(f):
-            return _stroke_residual(f, profile, separation, eps, config)
-
-        return f - residual(f) / jax.grad(residual)(f)
+        # the residual and its slope from one forward-mode pass (a grad would trace it twice more)
+        residual, slope = jax.jvp(
+            lambda f: _stroke_residual(f, profile, separation, eps, config), (f,), (jnp.ones_like(f),)
+        )
+        return f - residual / slope
 
     return jax.lax.fori_loop(0, NEWTON_STEPS, newton, profile)
 
@@ -88,7 +89,7 @@ def _internal_force_jvp(config, primals, tangents):
     instead of a jvp of every Newton step, which made programs that differentiate length actuation, and
     their compile times, several times larger."""
     f = internal_force(*primals, config)
-    slope = jax.grad(_stroke_residual)(f, *primals, config)
+    _, slope = jax.jvp(lambda f: _stroke_residual(f, *primals, config), (f,), (jnp.ones_like(f),))
     _, change = jax.jvp(lambda *args: _stroke_residual(f, *args, config), primals, tangents)
     return f, -change / slope
 
@@ -117,25 +118,25 @@ def _scaled_rhs(params: SwimmerParams, config: SwimmerConfig):
     """The ODE in units of the period, ``tau = t/T``, for the state ``Y = (midpoint, L - L0)/T``:
     the stroke (~1/nu) and the drift per cycle are then O(1) whatever nu, so rtol and atol mean the
     same at every frequency, and ``Ubar = Y_0(cycles)/cycles``."""
+    return lambda tau, state: _rhs(tau, state, params, config)
+
+
+@eqx.filter_jit
+def _rhs(tau, state, params: SwimmerParams, config: SwimmerConfig):
+    """``_scaled_rhs`` as one jitted function: diffrax traces a right-hand side five times (shape checks,
+    the first step, the loop), and a jitted function is traced once per program and signature, its
+    jaxpr reused after; XLA inlines it."""
     eps, rest, forcing = params.eps, params.L, params.forcing
     s, period = config.orientation, forcing.period
-
-    def rhs(tau, state):
-        t, y = tau * period, state * period
-        f, rate = driving_force(t, params, config)
-        if config.actuation == "force":
-            u_a, u_b = sphere_velocities(f, rest + y[1], eps, config, rate)
-            stroke_rate = s * (u_b - u_a)
-        else:
-            u_a, u_b = sphere_velocities(
-                f, prescribed_separation(t, rest, forcing, config), eps, config, rate
-            )
-            stroke_rate = -2 * s * forcing(t)
-        # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
-        # error control acts on the drift itself, not on the stroke.
-        return jnp.stack([(u_a + u_b) / 2, stroke_rate])
-
-    return rhs
+    t, y = tau * period, state * period
+    f, rate = driving_force(t, params, config)
+    # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
+    # error control acts on the drift itself, not on the stroke.
+    if config.actuation == "force":
+        return velocity_parts(f, rest + y[1], eps, config, ("midpoint", "stroke"), rate)
+    separation = prescribed_separation(t, rest, forcing, config)
+    midpoint = velocity_parts(f, separation, eps, config, ("midpoint",), rate)
+    return jnp.concatenate([midpoint, -2 * s * forcing(t)[None]])
 
 
 def _integrate(rhs, state0, separation, config: SwimmerConfig, saveat, norm=None):
@@ -253,7 +254,9 @@ def solve_cycles(params: SwimmerParams, config: SwimmerConfig):
     return ts, ys
 
 
-# Numbers per array of the sensitivity equations' state (cycle_mean_sensitivities).
+# Up to this many columns the sensitivity equations' state is cut into arrays of SENSITIVITY_PIECE numbers;
+# beyond, it is one array (cycle_mean_sensitivities).
+PIECEWISE_COLUMNS = 8
 SENSITIVITY_PIECE = 8
 # Columns of the sensitivity equations applied one by one; more go through one vmap.
 SCALAR_COLUMNS = 2
@@ -277,10 +280,13 @@ def cycle_mean_sensitivities(params: SwimmerParams, config: SwimmerConfig, paths
     k = flat.size
     basis = jnp.eye(k, dtype=flat.dtype)
 
-    # z = (Y, dY/dtheta_1, ...), one flat vector cut into arrays of at most 8 numbers: diffrax's
-    # per-step cost grows with the number of arrays, and XLA's CPU loop costs ~5x more per step once one
-    # array holds more than 8 (measured: a (10,) state against (8,) and (2,)).
+    # z = (Y, dY/dtheta_1, ...), one flat vector. On XLA's CPU a loop's step costs ~5x more once one array
+    # of its state holds more than 8 numbers, but a state of many small arrays costs more again (measured
+    # on 2 cores against the forward solve of the same parameters, adaptive steps: 4 columns 2.3x in
+    # pieces of 8 against 6.2x in one array; 12 columns 7.3x against 4.7x; 32 columns 9.7x against 4.7x).
     def pieces(z):
+        if k > PIECEWISE_COLUMNS:
+            return (z,)
         return tuple(z[i : i + SENSITIVITY_PIECE] for i in range(0, z.size, SENSITIVITY_PIECE))
 
     # Linearised once per right-hand side, the linear map then applied to the columns: tracing a jvp per
@@ -320,11 +326,12 @@ def _solved_means(params: SwimmerParams, config: SwimmerConfig):
 
 
 # A jvp of the cycle means solves the sensitivity equations when at most this many entries are
-# differentiated, and beyond it differentiates the solve in reverse mode (RecursiveCheckpointAdjoint):
-# on 2 cores the sensitivities cost about 1 + 0.7 k forward solves for k entries of (eps, L, nu), and
-# about 3 per entry of a Fourier forcing's coefficients, against 14-35 for reverse mode whatever k
+# differentiated, and beyond it differentiates the solve in reverse mode (RecursiveCheckpointAdjoint).
+# Measured on 2 cores against the forward solve, adaptive steps, Fourier coefficients under force (and
+# length) actuation: 8 entries 5.0x (2.7x) against 19x (7.4x) in reverse; 32 entries 5.0x (4.2x) against
+# 9.9x (5.9x); 64 entries 6.3x (5.0x) against 8.5x (6.1x); 128 entries 7.5x against 7.7x
 # (benchmarks/ode_vs_scipy.py, "gradients").
-SENSITIVITY_ENTRIES = 6
+SENSITIVITY_ENTRIES = 128
 
 
 @eqx.filter_custom_jvp
