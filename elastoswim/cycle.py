@@ -136,7 +136,7 @@ def _in_powers_of_f(table: Monomials, eps, separation, degree: int):
 
 
 def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
-    """``P`` with ``P[k][j] = [y^j] f^k`` (1 <= k <= j <= degree; ``P[1]`` is the series itself) of
+    """``powers`` with ``powers[k][j] = [y^j] f^k`` (1 <= k <= j <= degree; ``powers[1]`` the series) of
     ``f = sum_j a_j y^j`` solving ``s (U_B - U_A)(f) = y`` at the rest separation: the reversion of the
     stroke-rate polynomial ``y = sum_k d_k f^k`` (``d_0 = 0``; ``d_k = O(eps^(k-1))``, so the truncation at
     the velocity's degree in f, ``order + 1`` of an asymptotic variant, keeps every term of the model's
@@ -146,14 +146,14 @@ def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
     stroke = part_monomials(config, "stroke")[0]
     degree = velocity_degree(config)
     d = _in_powers_of_f(stroke, params.eps, params.L, degree)
-    P = {1: {1: 1 / d[1]}}
+    powers = {1: {1: 1 / d[1]}}  # powers[k][j] = [y^j] f^k
     for j in range(2, degree + 1):
         for k in range(2, j + 1):
-            terms = [P[1][i] * P[k - 1][j - i] for i in range(1, j - k + 2)]
-            P.setdefault(k, {})[j] = sum(terms[1:], terms[0])
-        rest = [d[k] * P[k][j] for k in range(2, j + 1)]
-        P[1][j] = -sum(rest[1:], rest[0]) / d[1]
-    return P
+            terms = [powers[1][i] * powers[k - 1][j - i] for i in range(1, j - k + 2)]
+            powers.setdefault(k, {})[j] = sum(terms[1:], terms[0])
+        rest = [d[k] * powers[k][j] for k in range(2, j + 1)]
+        powers[1][j] = -sum(rest[1:], rest[0]) / d[1]
+    return powers
 
 
 def _closed(params, config):
