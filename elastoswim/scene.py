@@ -41,7 +41,7 @@ from .rigid_pair import warn_first_reflection
 LINK_KINDS = ("force", "length", "spring")
 # Newton steps for the tensions of length links, started from the no-interaction tensions: with an
 # elastic sphere the residual is a polynomial of degree <= 4 in them (six steps reach round-off, as for
-# the swimmer); with rigid spheres alone it is affine, and one step is exact.
+# the swimmer); with rigid spheres alone it is affine, solved at once (``_stroke_matrix``).
 NEWTON_STEPS = 6
 
 
@@ -325,6 +325,10 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
     if not solved.size:
         return known
     target = -2 * known[solved]
+    if "elastic" not in scene.spheres:  # affine in the tensions: one exact step, the Jacobian assembled
+        rates = _stroke_matrix(lengths, params.eps, scene)
+        step = jnp.linalg.solve(rates[np.ix_(solved, solved)], rates[solved] @ known - target)
+        return known.at[solved].add(-step)
 
     def residual(x):
         u = velocities(known.at[solved].set(x), lengths, params.eps, scene)
@@ -333,8 +337,26 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
     def newton(_, x):
         return x - jnp.linalg.solve(jax.jacfwd(residual)(x), residual(x))
 
-    steps = NEWTON_STEPS if "elastic" in scene.spheres else 1
-    return known.at[solved].set(jax.lax.fori_loop(0, steps, newton, known[solved]))
+    return known.at[solved].set(jax.lax.fori_loop(0, NEWTON_STEPS, newton, known[solved]))
+
+
+def _stroke_matrix(lengths, eps, scene: Scene):
+    """(N - 1, N - 1): the links' rates ``dL_i/dt`` per unit tension ``t_j``, for a scene of rigid spheres,
+    whose velocities are linear in the forces: ``u = M F``, M (N, N) assembled pair by pair (O(N^2)
+    evaluations, where a Jacobian by autodiff costs one evaluation of every pair per link)."""
+    z = positions(lengths)
+    mobility = jnp.zeros((scene.size, scene.size), z.dtype)
+    for members, table, _ in _self_groups(scene):
+        ones = jnp.ones(members.size, z.dtype)
+        mobility = mobility.at[members, members].add(table(ones, ones, ones, eps))
+    for receivers, sources, table, _ in _pair_groups(scene):
+        assert np.all(table.exponents[:, 1] + table.exponents[:, 2] == 1), "a rigid coupling is linear"
+        inverse = 1 / jnp.abs(z[receivers] - z[sources])
+        ones, zeros = jnp.ones_like(inverse), jnp.zeros_like(inverse)
+        mobility = mobility.at[receivers, sources].add(table(zeros, ones, inverse, eps))
+        mobility = mobility.at[receivers, receivers].add(table(ones, zeros, inverse, eps))
+    links = np.eye(scene.size, scene.size - 1) - np.eye(scene.size, scene.size - 1, k=-1)  # F = D t
+    return jnp.diff(mobility @ links, axis=0)
 
 
 def _motion(params: SceneParams, scene: Scene):

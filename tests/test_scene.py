@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import elastoswim as es
+from elastoswim import scene as scene_module
 from elastoswim.couplings import opposite_forces, pair_monomials, self_monomials, velocity_monomials
 from elastoswim.scene import Scene, SceneParams, Spring, arm_stroke, as_swimmer, scene_mean_velocity
 
@@ -50,6 +51,28 @@ def test_a_rigid_pair_is_rotne_prager():
     for side in (1, -1):
         forces, rates = pair_monomials(es.SwimmerConfig(variant="consistent"), "rigid", "rigid", side)
         assert forces == {(0, 0, 1, -1): Fraction(3, 2), (0, 0, 1, -3): Fraction(-1)} and rates == {}
+
+
+def test_rigid_tensions_solve_the_prescribed_rates():
+    """Rigid spheres, mixed links: the assembled stroke matrix is the Jacobian of the link rates in the
+    tensions (by autodiff), and the solved tensions give each length link its rate ``-2 f_i(t)``."""
+    scene = Scene(("rigid",) * 5, ("length", "force", "length", "spring"))
+    drives = [arm_stroke(NU, 1.0), es.Sinusoid(NU, 0.3), arm_stroke(NU, 0.7, 1.0), Spring(0.4, 6.0)]
+    params = SceneParams(0.0, [5.5, 7.0, 3.1, 6.5], drives)
+    lengths, t = params.lengths, 0.8
+
+    def rates(link_tensions):
+        return jnp.diff(scene_module.velocities(link_tensions, lengths, params.eps, scene))
+
+    tension = scene_module.tensions(t, lengths, params, scene)
+    np.testing.assert_allclose(
+        scene_module._stroke_matrix(lengths, params.eps, scene), jax.jacfwd(rates)(tension), rtol=1e-13
+    )
+    solved = np.array([0, 2])
+    np.testing.assert_allclose(
+        rates(tension)[solved], [-2 * drives[i](t) for i in solved], rtol=1e-12, atol=1e-14
+    )
+    assert float(tension[1]) == float(drives[1](t))  # a force link keeps its profile
 
 
 @pytest.mark.parametrize(
