@@ -289,7 +289,7 @@ def test_gradient_restricted_to_named_leaves():
     [
         ("paper", "force"),
         ("consistent", "force"),
-        pytest.param("consistent", "length", marks=pytest.mark.slow),  # 30 s of compile: make test-all
+        ("consistent", "length"),
     ],
 )
 def test_sensitivity_equations_equal_forward_mode_through_the_solver(variant, actuation):

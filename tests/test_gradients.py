@@ -42,15 +42,15 @@ def assert_trees_close(a, b, rtol=1e-8):
     [
         ("paper", "force", "fourier"),
         ("consistent", "force", "sinusoid"),
-        # 40-60 s of compile each (reverse mode through diffrax's adjoint): make test-all
-        pytest.param("consistent", "force", "fourier", marks=pytest.mark.slow),
-        pytest.param("paper", "length", "sinusoid", marks=pytest.mark.slow),
-        pytest.param("consistent", "length", "sinusoid", marks=pytest.mark.slow),
+        ("consistent", "force", "fourier"),
+        ("paper", "length", "sinusoid"),
+        ("consistent", "length", "sinusoid"),
     ],
 )
 def test_jax_grad_equals_reverse_mode_through_the_solver(variant, actuation, forcing):
-    """Every leaf of a sinusoid (four entries: the sensitivity equations) or of a Fourier forcing (eight:
-    reverse mode inside the rule), against diffrax's own reverse mode, to 1e-8."""
+    """Every leaf of a sinusoid (four entries) or of a Fourier forcing (nine) through the rule (the
+    sensitivity equations, up to SENSITIVITY_ENTRIES), against diffrax's own reverse mode, to 1e-8; the
+    rule's reverse branch is checked against its forward one below."""
     config = C(variant=variant, actuation=actuation)
     for p in {"sinusoid": [sinusoid()], "fourier": [fourier()]}[forcing]:
         grad = jax.grad(lambda q: es.mean_velocity(q, "ode", config))(p)

@@ -82,9 +82,8 @@ def test_rigid_tensions_solve_the_prescribed_rates():
         ("consistent", "force", 1),
         ("consistent", "force", -1),
         ("consistent", "length", -1),
-        # 15-40 s each (length actuation's programs compile slowly): make test-all
-        pytest.param("consistent", "length", 1, marks=pytest.mark.slow),
-        pytest.param("calibrated", "length", 1, marks=pytest.mark.slow),
+        ("consistent", "length", 1),
+        ("calibrated", "length", 1),
     ],
 )
 def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):
