@@ -212,10 +212,23 @@ class Fourier(AbstractForcing):
         ]
 
 
+def _captures_a_tracer(fn) -> bool:
+    """Whether ``fn``'s closure holds a JAX tracer (directly or in a pytree)."""
+    cells = getattr(fn, "__closure__", None) or ()
+    captured = []
+    for cell in cells:
+        try:
+            captured.append(cell.cell_contents)
+        except ValueError:  # an empty cell
+            continue
+    return any(isinstance(leaf, jax.core.Tracer) for leaf in jax.tree.leaves(captured))
+
+
 class Periodic(AbstractForcing):
     """Any periodic, zero-mean callable ``fn(t)`` with period ``2 pi / nu`` (for experiments).
 
-    ``fn`` is static (part of the compiled program); ``nu`` is an array. Periodicity, zero mean and
+    ``fn`` is static (part of the compiled program: one that captures a traced value is refused, use
+    ``Fourier`` to differentiate or sweep a forcing's shape); ``nu`` is an array. Periodicity, zero mean and
     finiteness are checked (inside jit too) at ``PERIODIC_CHECK_POINTS`` points of a period.
     """
 
@@ -225,6 +238,13 @@ class Periodic(AbstractForcing):
     def __init__(self, fn, nu):
         if not callable(fn):
             raise TypeError("Periodic needs a callable fn(t)")
+        if _captures_a_tracer(fn):
+            raise TypeError(
+                "Periodic.fn captures a traced value (it closes over an array being differentiated, "
+                "vmapped or jitted): fn is static, part of the compiled program, so what it captures "
+                "cannot be traced. Use Fourier, whose coefficients are arrays, for a forcing to "
+                "differentiate or sweep"
+            )
         self.fn = fn
         self.nu = _eager_frequency(as_real(nu, "Periodic.nu"), "Periodic")
 

@@ -172,6 +172,18 @@ def test_forcing_shapes_and_lists():
         es.fluid_velocity(jnp.zeros((2, 3)) + 2.0, jnp.ones(2), 0.1)
 
 
+def test_a_periodic_forcing_that_captures_a_traced_value_is_refused():
+    """fn is static: a closure over a differentiated value is named, with Fourier as the way out."""
+
+    def ubar(amplitude):
+        forcing = es.Periodic(lambda t: amplitude * jnp.sin(10.0 * t), 10.0)
+        return es.mean_velocity(es.SwimmerParams(0.1, 10.0, forcing), "quadrature")
+
+    with pytest.raises(TypeError, match=r"captures a traced value.*Use Fourier"):
+        jax.grad(ubar)(1.0)
+    assert np.isfinite(float(ubar(1.0)))  # a concrete capture is fine
+
+
 def test_warnings_follow_the_result_never_precede_an_error():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a warning before the error would surface instead of it
