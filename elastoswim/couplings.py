@@ -357,7 +357,7 @@ class _Powers:
 
 
 def _horner(coefficients: list[float], x):
-    """``sum_j coefficients[j] x^j`` by Horner's rule (x None: the constant term)."""
+    """``sum_j coefficients[j] x^j`` by Horner's rule."""
     value = coefficients[-1]
     for c in reversed(coefficients[:-1]):
         value = value * x + c
@@ -397,12 +397,13 @@ def velocity_parts(f, separation, eps, config: SwimmerConfig, parts: tuple[str, 
     time derivative ``rate`` (None: zero; it only matters with sliding in variant "consistent") at
     separation L. A program evaluates only the parts it uses, each from one table, the powers shared."""
     powers = SharedPowers(f, separation, eps)
+    rate_powers = None if rate is None else SharedPowers(rate, separation, eps)
     values = []
     for part in parts:
         forces, rates = part_monomials(config, part)
         value = evaluate_monomials(forces, f, separation, eps, powers)
         if rate is not None and rates:
-            value = value + evaluate_monomials(rates, rate, separation, eps)
+            value = value + evaluate_monomials(rates, rate, separation, eps, rate_powers)
         values.append(value)
     return jnp.stack(values, axis=-1)
 

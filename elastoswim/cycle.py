@@ -125,7 +125,8 @@ def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
 
 def _in_powers_of_f(table: Monomials, eps, separation, degree: int):
     """``[d_0, ..., d_degree]`` with ``sum c eps^n f^k L^m = sum_k d_k f^k`` (arrays), each ``d_k`` by
-    ``evaluate_monomials`` (Horner in 1/L, the powers of eps and 1/L shared)."""
+    ``evaluate_monomials`` (Horner in 1/L, the powers of eps and 1/L shared): a table in eps alone, its
+    keys ``(n, n, m)`` read at f = 1 as ``(eps f)^n``."""
     powers = SharedPowers(1.0, separation, eps)
     return [
         evaluate_monomials(
@@ -159,25 +160,20 @@ def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
 def _closed(params, config):
     """``(Ubar, d<L>/dt)`` from the forcing's moments (module docstring)."""
     midpoint, stroke_rate = closed_form_monomials(config)
-    if config.actuation == "force":
-        moments = forcing_moments(params, config)
-        means = [
+    degree, moments = velocity_degree(config), forcing_moments(params, config)
+    if config.actuation == "force":  # sum_k d_k <f^k> of each table
+        ubar, drift = (
             sum(
-                (
-                    float(c) * params.eps**n * moments[k] * params.L**m
-                    for (n, k, m), c in sorted(table.items())
-                ),
-                jnp.zeros_like(params.L),
+                d * m
+                for d, m in zip(_in_powers_of_f(table, params.eps, params.L, degree), moments, strict=True)
             )
             for table in (midpoint, stroke_rate)
-        ]
-        return means[0], means[1]
+        )
+        return ubar, drift
     # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j, and the
     # midpoint velocity sum_k w_k f^k = sum_j (sum_k w_k [y^j] f^k) y^j.
-    degree = velocity_degree(config)
     powers = _internal_force_series(params, config)
     w = _in_powers_of_f(midpoint, params.eps, params.L, degree)
-    moments = forcing_moments(params, config)
     terms = [
         w[k] * powers[k][j] * (-2.0 * config.orientation) ** j * moments[j]
         for j in range(1, degree + 1)
