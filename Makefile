@@ -27,7 +27,8 @@ lint: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadfile -m "not slow"
 
-# Everything, the slow checks included (the finite-element reference's finer meshes).
+# Everything, the slow checks included (the finite-element reference's finer meshes, the long sympy
+# derivations, the slow documentation examples).
 test-all: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadfile
 
@@ -68,6 +69,7 @@ derive: $(STAMP)
 	$(BIN)/python derivation/interactions.py
 	$(BIN)/python derivation/elastic_sphere.py
 	$(BIN)/python derivation/strain_coupling.py
+	$(BIN)/python derivation/dynamic_response.py
 
 # The documentation site (mkdocs.yml, pages in docs/, the API reference from the docstrings) into $(OUT)/site.
 # The docs extra only: mkdocstrings reads the source statically, so the build imports no JAX.

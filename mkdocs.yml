@@ -52,6 +52,19 @@ markdown_extensions:
       anchor_linenums: true
   - pymdownx.inlinehilite
   - pymdownx.superfences
+  # Math: $...$ inline, $$...$$ display. arithmatex (generic mode) leaves the TeX in spans and divs of
+  # class "arithmatex", which assets/katex-init.js renders with KaTeX, shipped with the site
+  # (docs/assets/katex/: the pages render offline, no CDN).
+  - pymdownx.arithmatex:
+      generic: true
+
+extra_javascript:
+  - assets/katex/katex.min.js
+  - assets/katex/contrib/auto-render.min.js
+  - assets/katex-init.js
+
+extra_css:
+  - assets/katex/katex.min.css
 
 plugins:
   - search
@@ -66,8 +79,10 @@ plugins:
             show_root_heading: true
             show_root_full_path: true
             show_source: false
+            # The signature on its own line, formatted by ruff (in the docs extra; black works too).
             show_signature_annotations: true
             separate_signature: true
+            line_length: 100
             signature_crossrefs: false
             members_order: source
             merge_init_into_class: true

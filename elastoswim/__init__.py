@@ -11,8 +11,10 @@ from ._validate import DriftWarning as DriftWarning
 from ._validate import ExpansionWarning as ExpansionWarning
 from ._validate import FirstReflectionWarning as FirstReflectionWarning
 from ._validate import Float64Required as Float64Required
+from ._validate import FrequencyWarning as FrequencyWarning
 from ._validate import ModelError as ModelError
 from ._validate import ModelWarning as ModelWarning
+from ._validate import ResolutionWarning as ResolutionWarning
 from .choose import MethodChoice as MethodChoice
 from .choose import choose_for_grid as choose_for_grid
 from .choose import choose_method as choose_method
@@ -85,12 +87,14 @@ __all__ = [
     "FirstReflectionWarning",
     "Float64Required",
     "Fourier",
+    "FrequencyWarning",
     "MeanRates",
     "MethodChoice",
     "ModelError",
     "ModelWarning",
     "Negated",
     "Periodic",
+    "ResolutionWarning",
     "Scene",
     "SceneMeans",
     "SceneParams",

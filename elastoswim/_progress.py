@@ -1,4 +1,7 @@
-"""A one-line text progress bar on stderr (no dependency), for sweeps, optimisation and the report."""
+"""A one-line text progress bar on stderr (no dependency), for sweeps, optimisation and the report.
+
+On a terminal the bar redraws in place; elsewhere (a log file, a pipe) a ``\\r`` would run it into the
+lines around it, so it writes plain lines instead, one per tenth of the work."""
 
 from __future__ import annotations
 
@@ -14,6 +17,8 @@ class Progress:
         self.start = time.perf_counter()
         self.first = None  # (time, done) at the first update: the rate excludes compilation
         self.open = False  # a line is drawn and not yet ended
+        self.terminal = getattr(sys.stderr, "isatty", lambda: False)()
+        self.tenth = -1  # the last tenth written as a plain line (not a terminal)
 
     def __enter__(self) -> Progress:
         return self
@@ -40,9 +45,17 @@ class Progress:
         since, base = self.first
         rate = (now - since) / (done - base) if done > base else None
         left = f", ~{rate * (self.total - done):.1f} s left" if rate is not None and done < self.total else ""
-        end = "\n" if done >= self.total else ""
-        sys.stderr.write(
-            f"\r{self.label} [{bar:<{width}}] {done}/{self.total} {self.unit}, {now - self.start:.1f} s{left}{end}"
+        text = (
+            f"{self.label} [{bar:<{width}}] {done}/{self.total} {self.unit}, {now - self.start:.1f} s{left}"
         )
+        if not self.terminal:  # plain lines, at most one per tenth, so a log stays readable and short
+            tenth = 10 * done // self.total
+            if tenth > self.tenth:
+                self.tenth = tenth
+                sys.stderr.write(text + "\n")
+                sys.stderr.flush()
+            return
+        end = "\n" if done >= self.total else ""
+        sys.stderr.write(f"\r{text}{end}")
         sys.stderr.flush()
         self.open = not end

@@ -58,6 +58,28 @@ class DriftWarning(ModelWarning):
     """Under force actuation the separation drifts secularly: the stroke does not repeat."""
 
 
+class FrequencyWarning(ModelWarning):
+    """The forcing is too fast for the solid model in use: B's shape cannot follow its load (quasi-static),
+    or its higher-order shapes, which stay quasi-static, carry a share of Ubar that is not small."""
+
+
+class ResolutionWarning(ModelWarning):
+    """The ODE's absolute tolerance is not small against the mean velocity it integrates: Ubar is not
+    resolved (a numerical, not a modelling, doubt)."""
+
+
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
+
+
+def warn_user(message: str, category: type[Warning]) -> None:
+    """``warnings.warn`` naming the caller's line: the first frame outside this package (however deep
+    inside it the warning is raised), so a warning points at the user's code, not the library's."""
+    frame, level = sys._getframe(1), 2  # stacklevel 2 is the caller of warn_user
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(_PACKAGE_DIR + os.sep):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)
+
+
 _X64_HELP = (
     "elastoswim computes in float64 only (the swimming drift is ~1e-6 of the stroke; float32 "
     "cannot hold it). Enable 64-bit JAX at program start, before any array is created: "
@@ -247,4 +269,4 @@ def warn_expansion(f, eps, order: int, where: str) -> None:
         )
     message = _expansion_message(size, order, where)
     if message:
-        warnings.warn(message, ExpansionWarning, stacklevel=3)
+        warn_user(message, ExpansionWarning)

@@ -20,13 +20,12 @@ The fit carries ``s^0 .. s^5`` (the velocity is a polynomial of degree 6 in f): 
 from __future__ import annotations
 
 import math
-import warnings
 from concurrent.futures import ThreadPoolExecutor
 from functools import cache, lru_cache
 
 import numpy as np
 
-from ._validate import ModelWarning, require_float64
+from ._validate import ModelWarning, require_float64, warn_user
 from .couplings import Monomials
 from .forcing import sine_moment
 from .full_order import FullOrderTable, load_table
@@ -177,11 +176,10 @@ def warn_outside(L: float, load: float, where: str) -> None:
     """``ModelWarning`` when ``(L, eps |f|)`` is outside the calibrated range (eager values only)."""
     L_min = float(calibrated_range()[0][0])
     if L < L_min or load > reach_at(L) * (1 + 1e-12):
-        warnings.warn(
+        warn_user(
             f"{where}: variant 'calibrated' is fitted to the full solution for L >= {L_min:g} and eps |f| up to "
             f"{reach_at(max(L, L_min)):g} there; at L = {L:g}, eps |f| = {load:.3g} its fitted powers extrapolate",
             ModelWarning,
-            stacklevel=3,
         )
 
 

@@ -47,7 +47,11 @@ What the estimate does not cover, because the reference is the model itself: its
 - variant "calibrated" (fitted to the full solution, ``elastoswim.calibrated``) has one instead:
   ``"calibration"``, its cross-validated error inside the fitted range, ``inf`` outside it; where an
   asymptotic variant's errors exceed ``tol`` and the calibrated one's does not, the warning says so;
-- the quasi-static solid (``nu eps << 1``) is assumed and not estimated.
+- ``"quasi-static solid"``: what the solid model's treatment of time leaves (``cycle.frequency_error``):
+  with ``dynamics="quasi-static"`` the relaxation of B's O(eps) P2 shape it misses, ``1 - <f phi>/<f^2>``
+  (0.022 at nu eps = 0.1, 0.69 at nu eps = 1 for the sinusoid); with ``dynamics="relaxing"`` the share of
+  its higher-order shapes, which stay quasi-static. Where it exceeds tol under the quasi-static model,
+  the warning says what the relaxing one estimates.
 """
 
 from __future__ import annotations
@@ -58,14 +62,12 @@ import warnings
 from dataclasses import dataclass, field, replace
 from functools import partial
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
 from . import full_order
-from ._validate import ModelWarning
-from .cycle import METHODS, mean_velocity
-from .dynamics import prescribed_separation
+from ._validate import ModelWarning, warn_user
+from .cycle import METHODS, frequency_error, mean_velocity, stroke_closest_approach
 from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams, params_leaf, with_leaves
 from .rigid_pair import first_reflection_error_near
 from .scene import (
@@ -135,8 +137,7 @@ def choose_method(
     (worst) point of a sweep, then sweep with the returned ``method`` and ``config``. If no candidate
     meets ``tol``, the most accurate is returned with a warning; ``model_errors`` (and a warning where
     one exceeds ``tol``) covers what the reference itself leaves out."""
-    if not tol > 0:
-        raise ValueError(f"tol must be > 0, got {tol!r}")
+    check_tolerance(tol, "choose_method")
     if isinstance(params, SceneParams):
         if at_least is not None:
             raise ValueError("choose_method: at_least is the swimmer's (a scene's candidates differ)")
@@ -156,8 +157,6 @@ def choose_method(
             warnings.simplefilter("ignore", ModelWarning)
             return float(mean_velocity(params, method, config.replace(**changes)))
 
-    model_errors = _model_errors(params, config)
-
     def chosen(method, changes, estimate, value):
         if any(error > tol for error in model_errors.values()):
             calibrated = _calibrated_error(params, config)
@@ -166,10 +165,16 @@ def choose_method(
                 if config.variant != "calibrated" and calibrated <= tol
                 else ""
             )
+            if model_errors.get("quasi-static solid", 0) > tol and config.dynamics == "quasi-static":
+                relaxing = frequency_error(params, config.replace(dynamics="relaxing"))
+                advice += f"; dynamics='relaxing' leaves ~{relaxing:.1e} of the solid's time dependence"
             _warn_model_errors(estimate, model_errors, tol, advice)
         return MethodChoice(method, config.replace(**changes), estimate, value, estimates, model_errors)
 
+    # The model first: it checks the inputs (contact, L <= 2, ...) with its own errors, which the model
+    # errors' host arithmetic below would turn into a ZeroDivisionError or a NaN.
     values = {method: {top: ubar(method)} for method in METHODS[:-1]}
+    model_errors = _model_errors(params, config)
     _closed, quadrature, stroke = (values[m][top] for m in METHODS[:-1])
     scale = abs(stroke) if relative else 1.0
     if scale == 0.0:  # Ubar = 0 (e.g. a rigid or symmetric swimmer): only an absolute tolerance is meaningful
@@ -207,6 +212,13 @@ def choose_method(
     return chosen(best[0], changes, estimates[best], ubar(best[0], **changes))
 
 
+def check_tolerance(tol, where: str) -> None:
+    """``ValueError`` unless ``tol`` is a real number > 0 (a string from a command line, NaN, 0 or less
+    would otherwise fail far from here, or meet no candidate silently)."""
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating, np.integer)) or not tol > 0:
+        raise ValueError(f"{where}: tol must be a number > 0, got {tol!r}")
+
+
 def candidate_rank(key: tuple) -> tuple:
     """A swimmer candidate's place in ``choose_method``'s search order, cheapest first: the three cheap
     methods by ``METHODS`` and order, then the ODE's constant steps by their count, then its adaptive
@@ -225,6 +237,8 @@ def grid_corners(params: SwimmerParams, grid) -> list[SwimmerParams]:
     ends = []
     for name, values in grid.items():
         values = np.asarray(values, dtype=params_leaf(params, name).dtype)
+        if values.ndim == 0 or values.shape[0] == 0:
+            raise ValueError(f"grid axis {name!r} must hold at least one value, got {values.tolist()!r}")
         pair = (values.min(), values.max()) if values.ndim == 1 else (values[0], values[-1])
         # one end where they coincide (a single value): keyed by their bytes, so arrays compare too
         ends.append([(name, v) for v in {np.asarray(v).tobytes(): v for v in pair}.values()])
@@ -276,10 +290,10 @@ def choice_key(choice: MethodChoice) -> tuple:
 def _most_accurate(estimates: dict, tol: float):
     """The key of the smallest estimate, with a warning that none meets ``tol``."""
     best = min(estimates, key=estimates.get)
-    warnings.warn(
+    warn_user(
         f"choose_method: no candidate meets tol = {tol:.1e}; the most accurate, {best}, has an "
         f"estimated error of {estimates[best]:.1e}",
-        stacklevel=3,
+        ModelWarning,
     )
     return best
 
@@ -287,13 +301,12 @@ def _most_accurate(estimates: dict, tol: float):
 def _warn_model_errors(estimate: float, model_errors: dict, tol: float, advice: str = "") -> None:
     large = {name: error for name, error in model_errors.items() if error > tol}
     if large:
-        warnings.warn(
+        warn_user(
             f"choose_method: the estimate ({estimate:.1e}) is against the model itself; its own "
             + ", ".join(f"{name} error (~{error:.1e})" for name, error in large.items())
             + f" exceeds tol = {tol:.1e}: no method of this model can promise it"
             + advice,
             ModelWarning,
-            stacklevel=4,
         )
 
 
@@ -390,9 +403,8 @@ def _scene_model_errors(params: SceneParams, scene: Scene) -> dict:
 
 
 def _closest_approach(params: SwimmerParams, config: SwimmerConfig) -> float:
-    """The smallest separation of the leading-order stroke over a period (256 samples)."""
-    t = jnp.arange(256) * (params.forcing.period / 256)
-    return float(jnp.min(jax.vmap(lambda t: prescribed_separation(t, params.L, params.forcing, config))(t)))
+    """The smallest separation of the leading-order stroke over a period (``cycle.stroke_closest_approach``)."""
+    return float(stroke_closest_approach(params, config))
 
 
 def _calibrated_error(params: SwimmerParams, config: SwimmerConfig) -> float:
@@ -411,12 +423,14 @@ def _calibrated_error(params: SwimmerParams, config: SwimmerConfig) -> float:
 def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
     """The model's own errors that the estimates leave out, relative (module docstring)."""
     forcing = params.forcing
+    solid = {"quasi-static solid": frequency_error(params, config)} if config.order >= 1 else {}
     if config.variant == "calibrated":
-        return {"calibration": _calibrated_error(params, config)}
+        return {"calibration": _calibrated_error(params, config), **solid}
     closest = _closest_approach(params, config)
     errors = {
         "first reflection": first_reflection_error_near(closest),
         "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1),
+        **solid,
     }
     measured = full_order.model_error(config.variant, float(params.eps) * forcing.peak(), float(params.L))
     if measured is not None:  # the full solution's verdict, where its table reaches

@@ -25,11 +25,18 @@ def _model_arguments(parser, *, method=True) -> None:
     parser.add_argument(
         "--variant",
         choices=VARIANT_CHOICES,
-        default="paper",
-        help="paper: as published; consistent: corrected; calibrated: consistent with the powers "
-        "of 1/L it does not derive fitted to the full solution (default paper)",
+        default="consistent",
+        help="consistent: the corrected model (default); paper: as published, to reproduce the paper; "
+        "calibrated: consistent with the powers of 1/L it does not derive fitted to the full solution",
     )
     parser.add_argument("--actuation", choices=("force", "length"), default="force")
+    parser.add_argument(
+        "--dynamics",
+        choices=("quasi-static", "relaxing"),
+        default="quasi-static",
+        help="B's solid: its shape that of its instantaneous load (default), or relaxing towards it "
+        "(needs variant consistent or calibrated)",
+    )
     if method:
         parser.add_argument(
             "--method",
@@ -51,11 +58,12 @@ def _parser() -> argparse.ArgumentParser:
     ubar = commands.add_parser(
         "ubar", help="mean swimming velocity (and gradients)", description="Print Ubar."
     )
-    ubar.add_argument("--eps", type=float, default=0.1, help="viscous/elastic stress ratio (default 0.1)")
+    # The defaults run at nu eps = 0.05, where the quasi-static solid is within ~0.6 % (docs/physics.md 2.7).
+    ubar.add_argument("--eps", type=float, default=0.05, help="viscous/elastic stress ratio (default 0.05)")
     ubar.add_argument(
         "--L", type=float, default=10.0, help="rest separation of the centres, in radii (default 10)"
     )
-    ubar.add_argument("--nu", type=float, default=10.0, help="forcing frequency (default 10)")
+    ubar.add_argument("--nu", type=float, default=1.0, help="forcing frequency (default 1: nu eps = 0.05)")
     ubar.add_argument("--grad", action="store_true", help="also print dUbar/deps and dUbar/dL")
     _model_arguments(ubar)
     sweep = commands.add_parser(
@@ -64,9 +72,10 @@ def _parser() -> argparse.ArgumentParser:
         description="Ubar of the sinusoid over the outer product of --eps, --L and --nu "
         "(jit + vmap, sharded over the local devices, with a progress bar).",
     )
-    sweep.add_argument("--eps", type=float, nargs="+", default=[0.05, 0.1, 0.2], help="values of eps")
-    sweep.add_argument("--L", type=float, nargs="+", default=[5.0, 10.0, 20.0, 40.0], help="values of L")
-    sweep.add_argument("--nu", type=float, nargs="+", default=[10.0], help="values of nu")
+    # nu eps <= 0.06 by default: the quasi-static solid within ~1 %.
+    sweep.add_argument("--eps", type=float, nargs="+", default=[0.01, 0.02, 0.03], help="values of eps")
+    sweep.add_argument("--L", type=float, nargs="+", default=[10.0, 20.0, 40.0], help="values of L")
+    sweep.add_argument("--nu", type=float, nargs="+", default=[1.0, 2.0], help="values of nu")
     sweep.add_argument(
         "--chunk-size",
         type=int,
@@ -81,9 +90,9 @@ def _parser() -> argparse.ArgumentParser:
         description="Maximise Ubar (or the efficiency) over the Fourier coefficients of f(t) "
         "with |f| <= --f-max, starting from the sinusoid.",
     )
-    optimise.add_argument("--eps", type=float, default=0.1)
+    optimise.add_argument("--eps", type=float, default=0.05)
     optimise.add_argument("--L", type=float, default=10.0)
-    optimise.add_argument("--nu", type=float, default=10.0)
+    optimise.add_argument("--nu", type=float, default=1.0, help="base frequency (default 1: nu eps = 0.05)")
     optimise.add_argument("--harmonics", type=int, default=8, help="Fourier harmonics K (default 8)")
     optimise.add_argument("--objective", choices=("velocity", "efficiency"), default="velocity")
     optimise.add_argument("--odd-only", action="store_true", help="odd harmonics only (f(t + tau/2) = -f(t))")
@@ -96,9 +105,20 @@ def _parser() -> argparse.ArgumentParser:
         help="run every experiment and write the report",
         description="Run every experiment and write OUT/report.md.",
     )
-    reproduce.add_argument("--quick", action="store_true", help="coarse experiments (well under a minute)")
+    reproduce.add_argument(
+        "--quick",
+        action="store_true",
+        help="coarse experiments: a smoke test of every figure (a few minutes on 2 cores)",
+    )
     reproduce.add_argument("--out", type=Path, default=Path("out"), help="output folder (default out)")
+    for command in (ubar, sweep, optimise, reproduce):
+        command.add_argument("--quiet", action="store_true", help="print no warnings")
     return parser
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line on stderr, ``warning: ...``: the reason, without the library's path or code."""
+    print(f"warning: {message}", file=sys.stderr if file is None else file)
 
 
 def _fail(command: str, error: Exception) -> int:
@@ -131,7 +151,7 @@ def _ubar(args) -> int:
 
     try:
         params = es.SwimmerParams(args.eps, args.L, es.Sinusoid(args.nu))
-        config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
+        config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation, dynamics=args.dynamics)
         method, config, estimate = _method(args, params, config)
         if args.grad:
             value, grad = es.mean_velocity_grad(params, method, config, wrt=("eps", "L"))
@@ -140,7 +160,9 @@ def _ubar(args) -> int:
             result = {"ubar": float(es.mean_velocity(params, method, config))}
     except (ValueError, TypeError) as error:  # a library check on the values: report it as a bad argument
         return _fail("ubar", error)
-    result.update(eps=args.eps, L=args.L, nu=args.nu, method=method, variant=args.variant)
+    result.update(
+        eps=args.eps, L=args.L, nu=args.nu, method=method, variant=args.variant, dynamics=args.dynamics
+    )
     if estimate is not None:
         result.update(order=config.order, estimated_error=estimate)
     _print(result, args.json)
@@ -157,7 +179,7 @@ def _sweep(args) -> int:
         axes = {name: values[:2] for name, values in axes.items()}
     try:
         params = es.SwimmerParams(max(axes["eps"]), min(axes["L"]), es.Sinusoid(min(axes["forcing.nu"])))
-        config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
+        config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation, dynamics=args.dynamics)
         size = len(axes["eps"]) * len(axes["L"]) * len(axes["forcing.nu"])
         chunk = args.chunk_size if args.chunk_size is not None else max(-(-size // 10), 1)
         options = dict(chunk_size=chunk, progress=not args.json)
@@ -204,7 +226,7 @@ def _optimise(args) -> int:
         if args.harmonics < 1:
             raise ValueError("--harmonics must be >= 1")
         params = es.SwimmerParams(args.eps, args.L, es.Fourier.from_sinusoid(args.nu, args.harmonics))
-        config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation)
+        config = es.SwimmerConfig(variant=args.variant, actuation=args.actuation, dynamics=args.dynamics)
         result = es.optimise_forcing(
             params,
             args.objective,
@@ -268,7 +290,14 @@ def _reproduce(args) -> int:
         )
         return 2
     out = args.out
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        print(f"elastoswim reproduce: error: --out {out} exists and is not a folder", file=sys.stderr)
+        return 2
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        print(f"elastoswim reproduce: error: cannot create --out {out}: {error.strerror}", file=sys.stderr)
+        return 2
     timings = {}
     with Progress(len(FIGURES), label="reproduce", unit="figures") as bar:
         for i, name in enumerate(FIGURES, 1):
@@ -299,6 +328,9 @@ def main(argv=None) -> int:
     from ._validate import restart_in_float64
 
     restart_in_float64([sys.executable, "-m", "elastoswim", *argv])
+    warnings.showwarning = _show_warning
+    if args.quiet:
+        warnings.simplefilter("ignore")
     return {"ubar": _ubar, "sweep": _sweep, "optimise": _optimise, "reproduce": _reproduce}[args.command](
         args
     )

@@ -198,6 +198,14 @@ STRAIN_TRANSLATION = {1: Fr(1), 2: Fr(0), 3: -Fr(3, 7)}
 SQUIRMER_VR = Fr(2, 3) * C / R**3
 SQUIRMER_VTH = Fr(1, 3) / R**3
 SQUIRMER_TRANSLATION = Fr(2, 3)
+# B's shape at finite frequency (derivation/dynamic_response.py; docs/physics.md section 2.7): an O(eps) shape
+# mode of the incompressible elastic sphere in the viscous fluid relaxes as ``tau da/dt + a = a_qs``,
+# ``tau = kappa mu/G = kappa eps`` (units R0/U_ch). The homogeneous P2 mode ``u = D x`` that A's strain drives
+# is an eigenmode of both the solid's and the fluid's surface maps: ``2 G D + 3 mu dD/dt = 5 mu E``.
+RELAXATION_P2 = Fr(3, 2)
+# The sliding surface (l = 1, force prescribed, centroid gauge): ``U + (2/3) eps dU/dt = f + eps df/dt``, whose
+# first term in eps d/dt is the quasi-static sliding term ``U = f + eps (df/dt)/3``.
+RELAXATION_SLIDING = Fr(2, 3)
 
 # --------------------------------------------------------------------------------------------
 # Facts about the printed paper that the tests document (docs/physics.md section 1).

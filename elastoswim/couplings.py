@@ -129,7 +129,7 @@ def _paper_couplings(config: SwimmerConfig, faxen):
     on_b, rigid = _a_field_at_b(config, faxen)
     if config.order >= 2 and config.faxen:
         add_terms(on_b, 2, (1, 2), rigid.laplacian, PAPER.faxen_b2)
-    return on_a, on_b
+    return on_a, on_b, {}, {}
 
 
 def _consistent_couplings(config: SwimmerConfig, faxen):
@@ -154,23 +154,33 @@ def _consistent_couplings(config: SwimmerConfig, faxen):
         if config.reflection:
             shapes[(0, 1)] = s * Poly.in_r(REFLECTED_SHAPE2)
         mode = axial_of(SHAPE_MODES[2].velocity_r, SHAPE_MODES[2].velocity_theta, -s)
+        # Relaxing: B's shape follows the relaxed force phi (docs/physics.md section 2.7), not f, so its
+        # driving factor (f_A = f, or f_B = -f) leaves the tables, its sign kept: per unit phi.
+        relaxing = config.dynamics == "relaxing"
+        shape_a, shape_b = ({}, {}) if relaxing else (on_a, on_b)
         for (a, b), delta in shapes.items():
-            add_terms(on_b, 1, (a, b + 1), delta, SHAPE_MODES[2].translation)  # mobility f_B delta/5
-            add_terms(on_b, 1, (a + 1, b), delta * shape_faxen, 1)  # its Faxen law in A's flow, f_A
-            add_terms(on_a, 1, (a, b + 1), delta * (mode.value + faxen * mode.laplacian), 1)  # its flow at A
+            sign = (1 if a else -1) if relaxing else 1
+            a, b = (0, 0) if relaxing else (a, b)
+            add_terms(
+                shape_b, 1, (a, b + 1), delta, sign * SHAPE_MODES[2].translation
+            )  # mobility f_B delta/5
+            add_terms(shape_b, 1, (a + 1, b), delta * shape_faxen, sign)  # its Faxen law in A's flow, f_A
+            flow = delta * (mode.value + faxen * mode.laplacian)
+            add_terms(shape_a, 1, (a, b + 1), flow, sign)  # its flow at A
         if config.reflection:
             # B, held force-free in A's strain, answers with a stresslet whose far field r^2 v_r ->
             # (-5/4 + K_2 delta) E_zz (3 C^2 - 1); the rigid part -5/4 is the pair's second reflection
             # (linear in f: no swimming), the K_2 delta part is B's shape seen at A: v_z = -s v_r at
             # r = L, C^2 = 1. Only its leading power is derived (1/L^6; docs/physics.md section 2.5).
             stresslet = leading(shapes[(1, 0)]) * leading(strain) * Poly.in_r({-2: 2})
-            add_terms(on_a, 1, (2, 0), stresslet, -s * STRAINED_STRESSLET_P2)  # f_A delta E_zz per f_A
+            add_terms(shape_a, 1, (1 if relaxing else 2, 0), stresslet, -s * STRAINED_STRESSLET_P2)
     if config.order >= 3 and config.strain:
         # B's O(eps^3) translation in A's strain, U_B += gamma_3 (eps f_B)^3 E_zz: the response of its
         # prestressed, deformed body; B's own O(eps^3) stresslet at A (in ``on_a``) cancels the part of it
         # that is the frozen shape's translation (reciprocity; docs/physics.md section 2.5).
         add_terms(on_b, 3, (1, 3), strain, STRAIN_RESPONSE3)  # f_B^3 E_zz, E_zz per f_A
-    return on_a, on_b
+    relaxed = (shape_a, shape_b) if config.order >= 1 and config.deformation and relaxing else ({}, {})
+    return on_a, on_b, *relaxed
 
 
 def _force_parts(config: SwimmerConfig):
@@ -178,14 +188,19 @@ def _force_parts(config: SwimmerConfig):
     if config.variant not in ("paper", "consistent"):
         raise ValueError(f"variant {config.variant!r} has no tables in the two forces apart")
     coefficients = variant_coefficients(config.variant)
-    faxen = FAXEN_SPHERE if config.faxen else 0
     self_a: PairMonomials = {(0, 1, 0, 0): Fraction(1)}
     self_b: PairMonomials = {(0, 0, 1, 0): Fraction(1)}
     if config.order >= 2:
         self_b[(2, 0, 3, 0)] = coefficients.velocity2
-    couplings = _paper_couplings if config.variant == "paper" else _consistent_couplings
-    on_a, on_b = couplings(config, faxen)
+    on_a, on_b, _, _ = _couplings(config)
     return (self_a, on_a), (self_b, on_b)
+
+
+def _couplings(config: SwimmerConfig):
+    """``(on_A, on_B, shape_A, shape_B)``: the variant's couplings, and under ``dynamics="relaxing"`` the
+    terms of B's O(eps) P2 shape apart, per unit relaxed force (empty otherwise: they are in on_A, on_B)."""
+    couplings = _paper_couplings if config.variant == "paper" else _consistent_couplings
+    return couplings(config, FAXEN_SPHERE if config.faxen else 0)
 
 
 def _at_opposite_forces(parts, truncate: bool) -> tuple[Monomials, Monomials]:
@@ -298,6 +313,19 @@ def rate_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     return _at_opposite_forces(_rate_parts(config), config.far_field)
 
 
+@cache
+def shape_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
+    """Under ``dynamics="relaxing"``: the terms of ``(U_A, U_B)`` that B's O(eps) P2 shape carries, as
+    monomials ``{(n, k, m): c}`` per unit of the relaxed force phi (the velocity is
+    ``sum c eps^n f^k L^m phi``); empty when quasi-static (they are in ``velocity_monomials``, with phi = f)."""
+    if config.variant == "calibrated":
+        return shape_monomials(config.replace(variant="consistent"))
+    if config.variant not in ("paper", "consistent"):
+        raise ValueError(f"variant {config.variant!r} has no tables in the two forces apart")
+    _, _, shape_a, shape_b = _couplings(config)
+    return _at_opposite_forces((({}, shape_a), ({}, shape_b)), config.far_field)
+
+
 def sliding_shift_monomials(config: SwimmerConfig) -> Monomials:
     """Force actuation: the separation's O(eps) displacement by the sliding surface,
     ``s int (U_B - U_A)_sliding dt``, as monomials ``{(1, 1, m): c}`` in ``f(t) - f(0)`` at fixed L (the
@@ -383,19 +411,31 @@ VELOCITY_PARTS = {"A": (1, 0), "B": (0, 1), "midpoint": (Fraction(1, 2), Fractio
 @cache
 def part_monomials(config: SwimmerConfig, part: str) -> tuple[Monomials, Monomials]:
     """``(forces, rates)``: the tables of one of ``VELOCITY_PARTS``, in f and in df/dt."""
-    a, b = VELOCITY_PARTS[part]
-    scale = config.orientation if part == "stroke" else 1
     return tuple(
-        merge(merge(table_a, {}, scale * a), merge(table_b, {}, scale * b))
-        for table_a, table_b in (velocity_monomials(config), rate_monomials(config))
+        _part(tables, config, part) for tables in (velocity_monomials(config), rate_monomials(config))
     )
 
 
-def velocity_parts(f, separation, eps, config: SwimmerConfig, parts: tuple[str, ...], rate=None):
+@cache
+def shape_part_monomials(config: SwimmerConfig, part: str) -> Monomials:
+    """The relaxed shape's table of one of ``VELOCITY_PARTS`` (``shape_monomials``), per unit phi."""
+    return _part(shape_monomials(config), config, part)
+
+
+def _part(tables: tuple[Monomials, Monomials], config: SwimmerConfig, part: str) -> Monomials:
+    a, b = VELOCITY_PARTS[part]
+    scale = config.orientation if part == "stroke" else 1
+    table_a, table_b = tables
+    return merge(merge(table_a, {}, scale * a), merge(table_b, {}, scale * b))
+
+
+def velocity_parts(f, separation, eps, config: SwimmerConfig, parts: tuple[str, ...], rate=None, shape=None):
     """``(..., len(parts))``: the swimmer's velocities named in ``parts`` (``VELOCITY_PARTS``: "A", "B",
     "midpoint" ``(U_A + U_B)/2``, "stroke" ``s (U_B - U_A)``), for force density ``f = f_A = -f_B`` and its
     time derivative ``rate`` (None: zero; it only matters with sliding in variant "consistent") at
-    separation L. A program evaluates only the parts it uses, each from one table, the powers shared."""
+    separation L; under ``dynamics="relaxing"``, ``shape`` is the relaxed force phi that B's P2 shape
+    follows (None: f, the quasi-static limit). A program evaluates only the parts it uses, each from one
+    table, the powers shared."""
     powers = SharedPowers(f, separation, eps)
     rate_powers = None if rate is None else SharedPowers(rate, separation, eps)
     values = []
@@ -404,6 +444,9 @@ def velocity_parts(f, separation, eps, config: SwimmerConfig, parts: tuple[str, 
         value = evaluate_monomials(forces, f, separation, eps, powers)
         if rate is not None and rates:
             value = value + evaluate_monomials(rates, rate, separation, eps, rate_powers)
+        if config.dynamics == "relaxing" and (shapes := shape_part_monomials(config, part)):
+            phi = f if shape is None else shape
+            value = value + phi * evaluate_monomials(shapes, f, separation, eps, powers)
         values.append(value)
     return jnp.stack(values, axis=-1)
 

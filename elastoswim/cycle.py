@@ -31,7 +31,6 @@ Ubar is signed along e_z: positive when the swimmer moves to +z (towards B in th
 
 from __future__ import annotations
 
-import warnings
 from functools import cache, partial
 
 import equinox as eqx
@@ -41,12 +40,15 @@ import numpy as np
 
 from ._validate import (
     DriftWarning,
+    FrequencyWarning,
+    ResolutionWarning,
     guard,
     is_concrete,
     overflow_failure,
     readable,
     require_float64,
     warn_expansion,
+    warn_user,
 )
 from .couplings import (
     Monomials,
@@ -55,20 +57,31 @@ from .couplings import (
     far_field,
     merge,
     part_monomials,
+    shape_part_monomials,
     sliding_shift_monomials,
     sphere_velocities,
     velocity_degree,
-    velocity_parts,
 )
-from .dynamics import cycle_mean_sensitivities, cycle_means, driving_force, prescribed_separation
-from .forcing import cycle_mean
-from .params import CONTACT, SwimmerConfig, SwimmerParams, array_paths, params_leaf, with_leaves
+from .dynamics import (
+    cycle_mean_sensitivities,
+    cycle_means,
+    driving_force,
+    prescribed_separation,
+    relaxed_drive,
+    relaxed_velocity_parts,
+)
+from .forcing import closest_approach, cycle_mean
+from .params import SwimmerConfig, SwimmerParams, array_paths, params_leaf, touches, with_leaves
 from .rigid_pair import warn_first_reflection
 
 # In order of cost.
 METHODS = ("closed", "quadrature", "stroke", "ode")
 # DriftWarning when |d<L>/dt| under force actuation exceeds this fraction of |Ubar| (plus round-off).
 DRIFT_WARN = 1e-2
+# FrequencyWarning when the solid model's estimated error in time (``frequency_error``) exceeds this.
+FREQUENCY_WARN = 1e-2
+# ResolutionWarning when the adaptive ODE's atol exceeds this fraction of |Ubar| (``_warn_resolution``).
+RESOLUTION_WARN = 1e-3
 
 
 class MeanRates(eqx.Module):
@@ -85,14 +98,17 @@ def quadrature_points(params: SwimmerParams, config: SwimmerConfig) -> int:
     return max(config.quadrature_points, params.forcing.quadrature_minimum(velocity_degree(config)))
 
 
+def stroke_closest_approach(params: SwimmerParams, config: SwimmerConfig):
+    """The smallest separation over a period of the leading-order stroke ``L(t) = L - 2 s int_0^t f``
+    (between the quadrature's points too: ``forcing.closest_approach``)."""
+    return closest_approach(params.forcing, params.L, config.orientation, quadrature_points(params, config))
+
+
 def _check_stroke(params: SwimmerParams, config: SwimmerConfig):
-    """Error if the leading-order stroke ``L(t) = L - 2 s int_0^t f`` reaches contact."""
-    points = quadrature_points(params, config)
-    t = jnp.arange(points) * (params.forcing.period / points)
-    stroke = jax.vmap(lambda t: prescribed_separation(t, params.L, params.forcing, config))(t)
+    """Error if the leading-order stroke reaches contact, at its closest approach."""
     return eqx.error_if(
         params.L,
-        jnp.min(stroke) <= CONTACT,
+        touches(stroke_closest_approach(params, config), params.L),
         "the stroke brings the spheres into contact (min L(t) <= 2 at leading order): increase L or nu, "
         "or lower the amplitude",
     )
@@ -105,17 +121,27 @@ def closed_form_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     sliding surface's displacement, ``<dD_0/dL shift>``, ``D_0`` the rigid stroke rate). Variant
     "calibrated" has no far field to take (its powers of 1/L are fitted together): its closed form is the
     fixed-L cycle mean of its whole tables."""
+    midpoint, drift, sliding = _closed_form_parts(config)
+    return midpoint, merge(drift, sliding)
+
+
+@cache
+def _closed_form_parts(config: SwimmerConfig) -> tuple[Monomials, Monomials, Monomials]:
+    """``(midpoint, drift, sliding)``: ``closed_form_monomials`` with the drift's sliding part apart, its
+    ``(1, 2, m)`` terms standing for ``eps <f shift> L^m``, the shift ``f - f(0)`` when B is quasi-static
+    (so ``<f^2>``) and the relaxed rate's integral when it relaxes."""
     calibrated = config.variant == "calibrated"
     tables = config if calibrated else config.replace(far_field=True)
     rigid = {key: c for key, c in part_monomials(config, "stroke")[0].items() if key[0] == 0}
-    drift = dict(part_monomials(tables, "stroke")[0])
+    sliding: Monomials = {}
     for (_, _, m1), c1 in rigid.items():  # (0, 1, m1) d/dL times the shift (1, 1, m2): <f (f - f(0))> = <f^2>
         for (_, _, m2), c2 in sliding_shift_monomials(config).items():
             if m1:
-                drift[(1, 2, m1 - 1 + m2)] = drift.get((1, 2, m1 - 1 + m2), 0) + m1 * c1 * c2
+                sliding[(1, 2, m1 - 1 + m2)] = sliding.get((1, 2, m1 - 1 + m2), 0) + m1 * c1 * c2
+    drift = dict(part_monomials(tables, "stroke")[0])
     if not calibrated:
-        (drift,) = far_field(drift)
-    return part_monomials(tables, "midpoint")[0], merge(drift, {})
+        drift, sliding = far_field(drift, sliding)
+    return part_monomials(tables, "midpoint")[0], merge(drift, {}), merge(sliding, {})
 
 
 def forcing_moments(params: SwimmerParams, config: SwimmerConfig):
@@ -157,19 +183,20 @@ def _internal_force_series(params: SwimmerParams, config: SwimmerConfig):
     return powers
 
 
+def _moment_sum(table: Monomials, params, degree: int, moments):
+    """``sum_k d_k moments[k]`` of a table in powers of f (``_in_powers_of_f``)."""
+    terms = _in_powers_of_f(table, params.eps, params.L, degree)
+    return sum(d * m for d, m in zip(terms, moments, strict=True))
+
+
 def _closed(params, config):
     """``(Ubar, d<L>/dt)`` from the forcing's moments (module docstring)."""
+    if config.dynamics == "relaxing":
+        return _relaxed_closed(params, config)
     midpoint, stroke_rate = closed_form_monomials(config)
     degree, moments = velocity_degree(config), forcing_moments(params, config)
     if config.actuation == "force":  # sum_k d_k <f^k> of each table
-        ubar, drift = (
-            sum(
-                d * m
-                for d, m in zip(_in_powers_of_f(table, params.eps, params.L, degree), moments, strict=True)
-            )
-            for table in (midpoint, stroke_rate)
-        )
-        return ubar, drift
+        return tuple(_moment_sum(table, params, degree, moments) for table in (midpoint, stroke_rate))
     # Length actuation: the profile p prescribes the stroke rate y = -2 s p; f = sum_j a_j y^j, and the
     # midpoint velocity sum_k w_k f^k = sum_j (sum_k w_k [y^j] f^k) y^j.
     powers = _internal_force_series(params, config)
@@ -183,6 +210,94 @@ def _closed(params, config):
     return ubar, jnp.zeros_like(ubar)
 
 
+def _relaxed_moments(params, config):
+    """``(<phi>, <f phi>), <f shift>, <f^2>`` of a relaxing B at fixed L (``dynamics.relaxed_drive``): the moments of
+    the relaxed shape's force ``phi`` and of the sliding surface's displacement, sampled over one period
+    (exact for a band-limited force)."""
+    relaxed = relaxed_drive(params, config, stroke=False)
+    points = max(quadrature_points(params, config), params.forcing.quadrature_minimum(2))
+    quasi_static = config.replace(dynamics="quasi-static")
+
+    def moments(t):
+        f = driving_force(t, params, quasi_static, stroke=False)[0]
+        shape, _ = relaxed(t)
+        return jnp.stack([shape, f * shape, f * relaxed.rate_integral(t), f * f])
+
+    means = cycle_mean(moments, params.forcing.period, points)
+    return means[:2], means[2], means[3]
+
+
+def _relaxed_closed(params, config):
+    """The closed form of a relaxing B: the quasi-static tables' moments with B's shape terms taken in
+    ``<f^k phi>`` and the sliding drift in ``<f shift>`` (their harmonic response, ``_relaxed_moments``).
+    Under length actuation the quasi-static closed form's O(eps) shape part is corrected by
+    ``w (<f phi> - <f^2>)`` of the quasi-static internal force at fixed L (its error O(eps^2 nu eps))."""
+    quasi_static = config.replace(dynamics="quasi-static")
+    shape_moments, shift, f2 = _relaxed_moments(params, config)
+    tables = config if config.variant == "calibrated" else config.replace(far_field=True)
+    shape_midpoint = shape_part_monomials(tables, "midpoint")
+    if config.actuation == "length":
+        ubar, drift = _closed(params, quasi_static)
+        return ubar + _moment_sum(shape_midpoint, params, 1, (0.0, shape_moments[1] - f2)), drift
+    midpoint, drift, sliding = _closed_form_parts(config)
+    degree, moments = velocity_degree(config), forcing_moments(params, config)
+    ubar = _moment_sum(midpoint, params, degree, moments) + _moment_sum(
+        shape_midpoint, params, 1, shape_moments
+    )
+    shape_stroke = shape_part_monomials(tables, "stroke")
+    sliding_moments = jnp.stack([0.0, 0.0, shift])  # the (1, 2, m) terms read <f shift>
+    drift = (
+        _moment_sum(drift, params, degree, moments)
+        + _moment_sum(shape_stroke, params, 1, shape_moments)
+        + _moment_sum(sliding, params, 2, sliding_moments)
+    )
+    return ubar, drift
+
+
+@eqx.filter_jit
+def _relaxed_share(params, config):
+    """``<f phi>/<f^2>`` at fixed L: B's relaxed P2 shape's swimming over its quasi-static one."""
+    (_, f_phi), _, f2 = _relaxed_moments(params, config)
+    return f_phi / f2
+
+
+def frequency_error(params: SwimmerParams, config: SwimmerConfig) -> float:
+    """The estimated error, relative to Ubar, of the solid model's treatment of time (host value;
+    docs/physics.md section 2.7). Quasi-static: ``1 - <f phi>/<f^2>``, the relaxation its O(eps) P2 shape
+    misses (the consistent model's leading swimming; the paper's O(eps^3) mechanism is taken to relax
+    alike). Relaxing: the share of the higher orders in eps, whose shapes stay quasi-static,
+    ``(eps max|f|)^2 (<f^2>/<f phi> - 1)``."""
+    variant = "consistent" if config.variant == "paper" else config.variant
+    share = float(_relaxed_share(params, config.replace(variant=variant, dynamics="relaxing")))
+    if not share > 0:  # no O(eps) shape swimming to compare with (a zero force)
+        return 0.0
+    if config.dynamics == "quasi-static":
+        return 1 - share
+    if config.order < 2:  # no higher-order shape in the model (what it leaves is the eps expansion's)
+        return 0.0
+    return (float(params.eps) * params.forcing.peak()) ** 2 * (1 / share - 1)
+
+
+def _warn_frequency(where: str, params, config: SwimmerConfig) -> None:
+    error = frequency_error(params, config)
+    if not error > FREQUENCY_WARN:
+        return
+    nu_eps = float(params.forcing.nu * params.eps)
+    if config.dynamics == "quasi-static":
+        advice = "B's P2 shape relaxes in (3/2) eps and cannot follow a load this fast; " + (
+            "dynamics='relaxing' (variant 'consistent') models it"
+            if config.variant == "paper"
+            else "SwimmerConfig(dynamics='relaxing') models it"
+        )
+    else:
+        advice = "the relaxing model keeps B's O(eps^2) and O(eps^3) shapes quasi-static"
+    warn_user(
+        f"{where}: at nu eps = {nu_eps:.3g} the {config.dynamics} solid model's error in Ubar is estimated "
+        f"at ~{error:.1e} relative: {advice} (docs/physics.md section 2.7).",
+        FrequencyWarning,
+    )
+
+
 def stroke_mobility(separation, config: SwimmerConfig):
     """``g(L) = (U_A - U_B)/(2 f)`` at eps = 0: the pair's relative mobility, ``dL/dt = -2 s f g(L)``
     (``1 - 3/(2L) + 1/L^3`` with the Faxen terms: Rotne-Prager on the axis)."""
@@ -194,16 +309,20 @@ def _quadrature(params, config, along_stroke=False):
     forcing, s = params.forcing, config.orientation
     mobility = stroke_mobility(params.L, config)
     shift = sliding_shift_monomials(config)
+    relaxed = relaxed_drive(params, config, stroke=along_stroke)
 
     def rates(t):
-        f, rate = driving_force(t, params, config, stroke=along_stroke)
+        f, rate = driving_force(t, params, config, stroke=along_stroke, relaxed=relaxed)
         if config.actuation == "length":
             separation = prescribed_separation(t, params.L, forcing, config) if along_stroke else params.L
         else:
-            # the leading-order stroke linearised about L (or none), and the sliding surface's O(eps) shift
+            # the leading-order stroke linearised about L (or none), and the sliding surface's O(eps) shift,
+            # linear in the rate: the integral of the (relaxed) rate
             separation = params.L - 2 * s * mobility * forcing.integral(t) if along_stroke else params.L
-            separation = separation + evaluate_monomials(shift, f - forcing(0.0), params.L, params.eps)
-        return velocity_parts(f, separation, params.eps, config, ("midpoint", "stroke"), rate)
+            slid = f - forcing(0.0) if relaxed is None else relaxed.rate_integral(t)
+            separation = separation + evaluate_monomials(shift, slid, params.L, params.eps)
+        parts = ("midpoint", "stroke")
+        return relaxed_velocity_parts(t, f, rate, separation, params, config, parts, relaxed)
 
     ubar, drift = cycle_mean(rates, forcing.period, quadrature_points(params, config))
     return ubar, drift if config.actuation == "force" else jnp.zeros_like(drift)
@@ -217,7 +336,7 @@ def _ode(params, config):
 def _rates(params, method, config):
     """``(Ubar, d<L>/dt)``, every parameter check attached to both (none dropped as dead code)."""
     checked = params.validate()
-    if method != "ode":
+    if method != "ode" or config.actuation == "length":  # the ODE's event sees a free stroke's contact
         checked = SwimmerParams(checked.eps, _check_stroke(checked, config), checked.forcing)
     method_fn = {
         "closed": _closed,
@@ -233,7 +352,7 @@ def _rates(params, method, config):
 _rates_jit = eqx.filter_jit(_rates)
 
 
-def _check_inputs(params, method, config) -> None:
+def _check_inputs(params, method, config, where: str = "mean_velocity") -> None:
     """Python-level checks (types, precision)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -241,32 +360,68 @@ def _check_inputs(params, method, config) -> None:
         raise TypeError("config must be a SwimmerConfig")
     if not isinstance(params, SwimmerParams):
         raise TypeError("params must be a SwimmerParams")
-    require_float64(params.eps, params.L, *jax.tree.leaves(params.forcing), where="mean_velocity")
+    require_float64(params.eps, params.L, *jax.tree.leaves(params.forcing), where=where)
+    check_one_point(params, where)
 
 
-def _warn(where: str, params, config, ubar=None, drift=None) -> None:
-    """Eager calls only, after the result is computed (so an error is never preceded by a warning)."""
+def check_one_point(params: SwimmerParams, where: str) -> None:
+    """``ValueError`` unless ``params`` is one parameter point (scalar eps, L and forcing numbers; under
+    ``jax.vmap`` the mapped values are scalars): a batch passed whole would be broadcast through the
+    model's shapes and fail deep inside it."""
+    shapes = {"eps": jnp.shape(params.eps), "L": jnp.shape(params.L), "forcing": params.forcing.point_shape()}
+    batched = {name: shape for name, shape in shapes.items() if shape != ()}
+    if batched:
+        raise ValueError(
+            f"{where} takes one parameter point, got arrays ("
+            + ", ".join(f"{name} of shape {shape}" for name, shape in batched.items())
+            + "): map over a batch with jax.vmap, or over a grid with elastoswim.sweep / sweep_mean_velocity"
+        )
+
+
+def _warn(where: str, params, method, config, ubar=None, drift=None) -> None:
+    """Eager calls only, after the result is computed (so an error is never preceded by a warning). The
+    separation-dependent warnings are judged at the stroke's closest approach, where the model is worst."""
     if not is_concrete(params, ubar, drift):
         return
     warn_expansion(params.forcing.peak(), params.eps, config.order, where)
+    if config.order >= 1:
+        _warn_frequency(where, params, config)
+    closest = float(stroke_closest_approach(params, config))
     if config.variant == "calibrated":  # fitted to the full solution: its range, not the first reflection's
         from .calibrated import warn_outside
 
-        warn_outside(float(np.min(params.L)), float(np.max(params.eps * params.forcing.peak())), where)
+        warn_outside(closest, float(np.max(params.eps * params.forcing.peak())), where)
     else:
-        warn_first_reflection(params.L, where)
+        warn_first_reflection(closest, where)
+    if ubar is not None and method == "ode" and config.step == "adaptive":
+        _warn_resolution(where, float(ubar), config)
     if drift is None or config.actuation != "force":
         return
     ubar, drift = np.asarray(ubar), np.asarray(drift)
     if np.any(np.abs(drift) > DRIFT_WARN * np.abs(ubar) + 1e-14 * params.forcing.peak()):
         ratio = f"{float(drift / ubar):.3g} x Ubar" if ubar else "Ubar = 0"
-        warnings.warn(
+        warn_user(
             f"{where}: under force actuation the separation drifts, d<L>/dt = {float(drift):.3e} ({ratio}): the "
             "stroke does not repeat, and Ubar is the midpoint's mean velocity while the pair spreads or closes. "
             "actuation='length' prescribes a periodic stroke; mean_rates returns both rates.",
             DriftWarning,
-            stacklevel=4,
         )
+
+
+def _warn_resolution(where: str, ubar: float, config: SwimmerConfig) -> None:
+    """``ResolutionWarning`` when the adaptive ODE's absolute tolerance rivals |Ubar|: the midpoint's
+    displacement over a cycle is Ubar times the period, and the state is scaled by the period, so atol
+    is an absolute error per cycle on Ubar itself (at large L, where Ubar ~ 1/L^2, it dominates rtol)."""
+    if config.atol <= RESOLUTION_WARN * abs(ubar):
+        return
+    ratio = f"{config.atol / abs(ubar):.2g} x |Ubar|" if ubar else "|Ubar| = 0"
+    warn_user(
+        f"{where}: the ODE's absolute tolerance atol = {config.atol:.1e} is {ratio}, so Ubar = {ubar:.3e} "
+        f"is not resolved (its error may be of that size); pass atol <= {RESOLUTION_WARN * abs(ubar):.1e} "
+        "with a high-order solver (SwimmerConfig(solver='dopri8', rtol=1e-13, atol=...)), or use method "
+        "'closed' or 'stroke' (no time steps; 'closed' is exact in the far field, where this happens)",
+        ResolutionWarning,
+    )
 
 
 @readable
@@ -274,9 +429,9 @@ def mean_rates(
     params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()
 ) -> MeanRates:
     """Cycle-mean midpoint velocity Ubar and separation rate ``d<L>/dt`` (units of U_ch) by ``method``."""
-    _check_inputs(params, method, config)
+    _check_inputs(params, method, config, "mean_rates")
     ubar, drift = _rates_jit(params, method, config)
-    _warn("mean_rates", params, config)
+    _warn("mean_rates", params, method, config, ubar, drift)
     return MeanRates(ubar, drift)
 
 
@@ -296,7 +451,7 @@ def mean_velocity(
     """
     _check_inputs(params, method, config)
     ubar, drift = _rates_jit(params, method, config)
-    _warn("mean_velocity", params, config, ubar, drift)
+    _warn("mean_velocity", params, method, config, ubar, drift)
     return ubar
 
 
@@ -348,11 +503,16 @@ def mean_velocity_grad(
     """
     if mode not in ("forward", "reverse"):
         raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")
-    _check_inputs(params, method, config)
+    _check_inputs(params, method, config, "mean_velocity_grad")
     if wrt is not None:
         wrt = (wrt,) if isinstance(wrt, str) else tuple(wrt)
+        if not wrt:
+            raise ValueError(
+                "mean_velocity_grad: wrt is empty; name the leaves to differentiate (e.g. wrt=('eps', 'L')), "
+                "or pass wrt=None for every leaf"
+            )
         for path in wrt:
             params_leaf(params, path)  # a clear error for a path that is not a leaf
     out = _value_and_gradient(params, method, config, mode, wrt)
-    _warn("mean_velocity_grad", params, config)
+    _warn("mean_velocity_grad", params, method, config, out[0])
     return out

@@ -29,7 +29,6 @@ bound, so an optax loop over the stroke's shape (phases, amplitude ratios) stays
 
 from __future__ import annotations
 
-import warnings
 from functools import cache
 
 import equinox as eqx
@@ -38,7 +37,7 @@ import jax.numpy as jnp
 import optax
 
 from ._progress import Progress
-from ._validate import DriftWarning, is_concrete, readable
+from ._validate import DriftWarning, is_concrete, readable, warn_user
 from .cycle import METHODS, _rates_jit
 from .forcing import Fourier
 from .params import CONTACT, SwimmerConfig, SwimmerParams
@@ -200,12 +199,11 @@ def optimise_forcing(
             f"L = {float(params.L):g} leaves no stroke above min_separation = {constraints.min_separation:g}"
         )
     if config.actuation == "force" and not odd_harmonics_only:
-        warnings.warn(
+        warn_user(
             "optimise_forcing: under force actuation a forcing with even harmonics drifts (<f^3> != 0 "
             "moves B on its own); optimising under actuation='length' instead, where the stroke is "
             "periodic (result.config)",
             DriftWarning,
-            stacklevel=3,
         )
         config = config.replace(actuation="length")
     optimizer = default_optimizer(steps) if optimizer is None else optimizer

@@ -20,6 +20,7 @@ import numpy as np
 from ._validate import readable, require_float64
 from .couplings import velocity_parts
 from .params import CONTACT, SwimmerConfig, SwimmerParams, array_paths, leaf_at, params_leaf, with_leaves
+from .relaxation import Relaxed, relax
 
 SOLVERS = {
     "tsit5": diffrax.Tsit5,
@@ -61,22 +62,24 @@ def prescribed_separation(t, rest, forcing, config: SwimmerConfig):
     return rest - 2 * config.orientation * forcing.integral(t)
 
 
-def _stroke_residual(f, profile, separation, eps, config: SwimmerConfig):
-    """``s (U_B - U_A)(f) + 2 s profile``: zero at the internal force of length actuation."""
-    stroke_rate = velocity_parts(f, separation, eps, config, ("stroke",))[..., 0]
+def _stroke_residual(f, profile, separation, eps, shape, config: SwimmerConfig):
+    """``s (U_B - U_A)(f) + 2 s profile``: zero at the internal force of length actuation (``shape``: the
+    relaxed force of a relaxing B, ignored when quasi-static)."""
+    stroke_rate = velocity_parts(f, separation, eps, config, ("stroke",), shape=shape)[..., 0]
     return stroke_rate + 2 * config.orientation * profile
 
 
-@partial(jax.custom_jvp, nondiff_argnums=(3,))
-def internal_force(profile, separation, eps, config: SwimmerConfig):
+@partial(jax.custom_jvp, nondiff_argnums=(4,))
+def internal_force(profile, separation, eps, shape, config: SwimmerConfig):
     """The force density ``f_A = -f_B`` that makes ``s (U_B - U_A) = -2 s profile`` at separation L
-    (the stroke rate of length actuation; the sliding term is left out), by Newton from ``f = profile``.
+    (the stroke rate of length actuation; the sliding term is left out), by Newton from ``f = profile``;
+    ``shape`` is the relaxed force B's P2 shape follows under ``dynamics="relaxing"`` (ignored otherwise).
     Differentiated implicitly (``_internal_force_jvp``), not through the iterations."""
 
     def newton(_, f):
         # the residual and its slope from one forward-mode pass (a grad would trace it twice more)
         residual, slope = jax.jvp(
-            lambda f: _stroke_residual(f, profile, separation, eps, config), (f,), (jnp.ones_like(f),)
+            lambda f: _stroke_residual(f, profile, separation, eps, shape, config), (f,), (jnp.ones_like(f),)
         )
         return f - residual / slope
 
@@ -94,24 +97,51 @@ def _internal_force_jvp(config, primals, tangents):
     return f, -change / slope
 
 
-def length_actuation_force(t, rest, eps, forcing, config: SwimmerConfig, stroke: bool = True):
+def length_actuation_force(t, rest, eps, forcing, config: SwimmerConfig, stroke: bool = True, relaxed=None):
     """``(f, df/dt)`` of length actuation at time t; ``stroke=False`` holds the separation at L (the
     small-stroke limit). ``df/dt`` (used only by the O(eps) sliding term) is the time derivative of the
-    force solved without sliding, so the length constraint holds to O(eps^2 nu)."""
+    force solved without sliding, so the length constraint holds to O(eps^2 nu). ``relaxed``: a relaxing
+    B's drive (``relaxed_drive``), whose shape the solve holds."""
 
     def force(t):
         separation = prescribed_separation(t, rest, forcing, config) if stroke else rest
-        return internal_force(forcing(t), separation, eps, config)
+        shape = forcing(t) if relaxed is None else relaxed(t)[0]
+        return internal_force(forcing(t), separation, eps, shape, config)
 
     return jax.jvp(force, (t,), (jnp.ones_like(t),))
 
 
-def driving_force(t, params: SwimmerParams, config: SwimmerConfig, stroke: bool = True):
+def driving_force(t, params: SwimmerParams, config: SwimmerConfig, stroke: bool = True, relaxed=None):
     """``(f, df/dt)`` at time t: the prescribed profile under force actuation, the solved internal force
-    under length actuation (``stroke=False``: solved at the fixed L, the small-stroke limit)."""
+    under length actuation (``stroke=False``: solved at the fixed L, the small-stroke limit; ``relaxed``:
+    with a relaxing B's shape held)."""
     if config.actuation == "force":
         return params.forcing(t), params.forcing.derivative(t)
-    return length_actuation_force(t, params.L, params.eps, params.forcing, config, stroke)
+    return length_actuation_force(t, params.L, params.eps, params.forcing, config, stroke, relaxed)
+
+
+def relaxed_drive(params: SwimmerParams, config: SwimmerConfig, stroke: bool = True) -> Relaxed | None:
+    """A relaxing B's drive over one period (``relaxation.relax``) from the quasi-static driving force at
+    ``max(quadrature_points, 2K + 1)`` points (K the forcing's harmonics; exact for a band-limited force);
+    ``None`` when B is quasi-static. Under length actuation the sampled force is the quasi-static internal
+    force, so the relaxed shape is exact to O(eps) and the velocities to O(eps^2)."""
+    if config.dynamics != "relaxing":
+        return None
+    forcing = params.forcing
+    points = max(config.quadrature_points, forcing.quadrature_minimum(2))
+    times = jnp.arange(points) * (forcing.period / points)
+    quasi_static = config.replace(dynamics="quasi-static")
+    samples = jax.vmap(lambda t: driving_force(t, params, quasi_static, stroke)[0])(times)
+    return relax(samples, forcing.nu, params.eps)
+
+
+def relaxed_velocity_parts(t, f, rate, separation, params, config, parts, relaxed):
+    """``velocity_parts`` at time t with a relaxing B's shape and sliding rate from ``relaxed`` (or the
+    quasi-static ``f`` and ``rate`` when it is None)."""
+    if relaxed is None:
+        return velocity_parts(f, separation, params.eps, config, parts, rate)
+    shape, relaxed_rate = relaxed(t)
+    return velocity_parts(f, separation, params.eps, config, parts, relaxed_rate, shape)
 
 
 def _scaled_rhs(params: SwimmerParams, config: SwimmerConfig):
@@ -126,16 +156,21 @@ def _rhs(tau, state, params: SwimmerParams, config: SwimmerConfig):
     """``_scaled_rhs`` as one jitted function: diffrax traces a right-hand side five times (shape checks,
     the first step, the loop), and a jitted function is traced once per program and signature, its
     jaxpr reused after; XLA inlines it."""
-    eps, rest, forcing = params.eps, params.L, params.forcing
+    rest, forcing = params.L, params.forcing
     s, period = config.orientation, forcing.period
     t, y = tau * period, state * period
-    f, rate = driving_force(t, params, config)
+    # A relaxing B's drive: a few dozen samples and an FFT per evaluation, so that the sensitivity
+    # equations differentiate it with the rest of the right-hand side.
+    relaxed = relaxed_drive(params, config)
+    f, rate = driving_force(t, params, config, relaxed=relaxed)
     # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
     # error control acts on the drift itself, not on the stroke.
     if config.actuation == "force":
-        return velocity_parts(f, rest + y[1], eps, config, ("midpoint", "stroke"), rate)
+        return relaxed_velocity_parts(
+            t, f, rate, rest + y[1], params, config, ("midpoint", "stroke"), relaxed
+        )
     separation = prescribed_separation(t, rest, forcing, config)
-    midpoint = velocity_parts(f, separation, eps, config, ("midpoint",), rate)
+    midpoint = relaxed_velocity_parts(t, f, rate, separation, params, config, ("midpoint",), relaxed)
     return jnp.concatenate([midpoint, -2 * s * forcing(t)[None]])
 
 

@@ -90,6 +90,11 @@ class AbstractForcing(eqx.Module):
     def peak(self) -> float:
         """``max |f|`` (host value, for warnings and bounds)."""
 
+    def point_shape(self) -> tuple[int, ...]:
+        """The shape of the profile's numbers beyond one profile (``()`` for one; a batch's shape
+        otherwise): the frequency's, and its coefficients' leading axes."""
+        return tuple(jnp.shape(self.nu))
+
     @abc.abstractmethod
     def failures(self) -> list:
         """``(predicate, message)`` pairs, true where the profile is outside its domain."""
@@ -134,6 +139,9 @@ class Sinusoid(AbstractForcing):
         """``amplitude^k <sin^k>``, k = 0..degree, exactly (``sine_moment``; no quadrature)."""
         exact = [sine_moment(k) for k in range(degree + 1)]
         return self.amplitude ** jnp.arange(degree + 1) * jnp.asarray(exact)
+
+    def point_shape(self):
+        return tuple(jnp.broadcast_shapes(jnp.shape(self.nu), jnp.shape(self.amplitude)))
 
     def failures(self):
         return [*frequency_failures(self.nu), finite_failure(self.amplitude, "Sinusoid.amplitude")]
@@ -325,6 +333,9 @@ class Negated(AbstractForcing):
     def peak(self):
         return self.inner.peak()
 
+    def point_shape(self):
+        return self.inner.point_shape()
+
     def moments(self, degree: int, points: int):
         """``(-1)^k <g^k>``: the inner profile's moments, exactly signed."""
         signs = jnp.asarray([(-1.0) ** k for k in range(degree + 1)])
@@ -332,6 +343,34 @@ class Negated(AbstractForcing):
 
     def failures(self):
         return self.inner.failures()
+
+
+# Newton steps from every sample towards the stroke's extremum nearby (closest_approach).
+EXTREMUM_NEWTON_STEPS = 4
+
+
+def closest_approach(forcing: AbstractForcing, rest, sign=1.0, points: int = 64):
+    """``min_t L(t)`` over one period of the length stroke ``L(t) = rest - 2 sign int_0^t f``.
+
+    The minimum of ``points`` samples alone misses a closest approach between them, so each sample also
+    starts Newton's iteration on ``dL/dt = -2 sign f(t) = 0`` (``EXTREMUM_NEWTON_STEPS`` steps, kept
+    within one sample spacing of it): a local minimum next to a sample is found to round-off (quadratic
+    convergence where ``df/dt != 0``). Every value compared is the stroke's own, so a contact it reports
+    is real."""
+    spacing = forcing.period / points
+    samples = jnp.arange(points) * spacing
+
+    def extremum_near(start):
+        def newton(_, t):
+            f, slope = forcing(t), forcing.derivative(t)
+            flat = slope == 0
+            step = jnp.where(flat, 0.0, f / jnp.where(flat, 1.0, slope))
+            return jnp.clip(t - step, start - spacing, start + spacing)
+
+        return jax.lax.fori_loop(0, EXTREMUM_NEWTON_STEPS, newton, start)
+
+    times = jnp.concatenate([samples, jax.vmap(extremum_near)(samples)])
+    return jnp.min(rest - 2 * sign * jax.vmap(forcing.integral)(times))
 
 
 def cycle_mean(fn, period, points: int):

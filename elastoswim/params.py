@@ -19,6 +19,9 @@ from .forcing import AbstractForcing, Sinusoid
 
 # The swimmer's two spheres of radius 1 touch at L = 2.
 CONTACT = 2.0
+# A stroke whose closest approach is within this many ulps of its rest length above contact touches: its
+# minimum carries the round-off of ``rest - 2 int f``, so an exactly touching stroke may compute as 2 + 1 ulp.
+CONTACT_ULPS = 8
 # diffrax solvers and adjoints by name (``dynamics`` maps them to their classes); implicit solvers take
 # their Newton tolerances from the adaptive step-size controller.
 SOLVER_NAMES = ("tsit5", "dopri5", "dopri8", "heun", "kvaerno5")
@@ -28,6 +31,27 @@ ADJOINT_NAMES = ("recursive", "forward", "direct")
 MIN_QUADRATURE_POINTS = 5
 # The swimmer's variants: the fields' two (constants.VARIANTS) and the one fitted to the full solution.
 SWIMMER_VARIANTS = ("paper", "consistent", "calibrated")
+# B's solid: its shape the instantaneous load's, or relaxing towards it (SwimmerConfig.dynamics).
+DYNAMICS = ("quasi-static", "relaxing")
+
+
+def touches(closest, rest):
+    """Whether a stroke of closest approach ``closest`` from rest length ``rest`` reaches contact (to its
+    round-off)."""
+    return closest <= CONTACT + CONTACT_ULPS * jnp.finfo(jnp.result_type(closest)).eps * jnp.max(
+        jnp.abs(rest)
+    )
+
+
+def length_failures(lengths, what: str):
+    """A non-finite length and an overlap, each with its own message."""
+    return [
+        (~jnp.all(jnp.isfinite(lengths)), f"{what} must be finite"),
+        (
+            ~jnp.all(~jnp.isfinite(lengths) | (lengths > CONTACT)),
+            f"{what} must be > 2: spheres of radius 1 overlap at L <= 2",
+        ),
+    ]
 
 
 class SwimmerParams(eqx.Module):
@@ -51,10 +75,7 @@ class SwimmerParams(eqx.Module):
         """``(predicate, message)`` pairs, true where a parameter is outside the model's domain."""
         return [
             eps_failure(self.eps),
-            (
-                ~jnp.all((self.L > CONTACT) & jnp.isfinite(self.L)),
-                "L must be finite and > 2: spheres of radius 1 overlap at L <= 2",
-            ),
+            *length_failures(self.L, "L"),
             *self.forcing.failures(),
         ]
 
@@ -117,11 +138,12 @@ def _path_part(key) -> str:
 
 @dataclass(frozen=True)
 class SwimmerConfig:
-    """What changes the compiled program (static, hashable). The defaults reproduce the paper's recipe.
+    """What changes the compiled program (static, hashable). The default variant is the corrected model the
+    project recommends, ``"consistent"``; ``variant="paper"`` reproduces the published recipe.
 
     Attributes:
-        variant: ``"paper"`` (the published model, printed slips mended), ``"consistent"`` (the corrected
-            model; docs/physics.md) or ``"calibrated"`` (the consistent model with the powers of 1/L it does
+        variant: ``"consistent"`` (the corrected model, the default; docs/physics.md), ``"paper"`` (the
+            published model, printed slips mended: reproduces the paper's numbers) or ``"calibrated"`` (the consistent model with the powers of 1/L it does
             not derive fitted to the full solution, ``elastoswim.calibrated``; every coupling on, order 3).
         order: truncation in eps of B's fields and of the couplings, 0 to 3.
         faxen: include the Faxen Laplacian corrections of every sphere's velocity in the other's flow.
@@ -137,6 +159,11 @@ class SwimmerConfig:
             swimming is exact through 1/L^6. Ignored by "paper".
         sliding: variant "consistent": B's sliding surface (the O(eps) tangential displacement changing in
             time: a squirmer). Ignored by "paper".
+        dynamics: ``"quasi-static"`` (B's shape is the one its instantaneous load gives: needs
+            ``nu eps << 1``) or ``"relaxing"`` (B's O(eps) shape modes relax with their derived times,
+            ``tau_2 = (3/2) eps`` for the P2 shape in A's strain and ``tau_1 = (2/3) eps`` for the sliding
+            surface, in the periodic steady state of the forcing; docs/physics.md section 2.7). Variants
+            "consistent" and "calibrated".
         orientation: ``+1``: A behind B (``z_B = z_A + L``); ``-1``: the mirror image.
         solver: the ODE solver, one of ``SOLVER_NAMES`` (diffrax's Tsit5, Dopri5, Dopri8, Heun, Kvaerno5).
         rtol: relative tolerance of adaptive steps (units of the period: the same at every frequency).
@@ -158,7 +185,7 @@ class SwimmerConfig:
             ``MIN_QUADRATURE_POINTS``; more where the forcing needs them to be exact).
     """
 
-    variant: str = "paper"
+    variant: str = "consistent"
     order: int = 3
     faxen: bool = True
     far_field: bool = False
@@ -166,6 +193,7 @@ class SwimmerConfig:
     strain: bool = True
     reflection: bool = True
     sliding: bool = True
+    dynamics: str = "quasi-static"
     orientation: int = 1
     solver: str = "tsit5"
     rtol: float = 1e-10
@@ -218,6 +246,9 @@ class SwimmerConfig:
                 and self.reflection
                 and not self.far_field
             ),
+            f"dynamics must be one of {list(DYNAMICS)}": self.dynamics in DYNAMICS,
+            "dynamics 'relaxing' needs variant 'consistent' or 'calibrated' (the paper's model is quasi-static "
+            "as published)": self.dynamics != "relaxing" or self.variant != "paper",
             "orientation must be +1 or -1": self.orientation in (1, -1)
             and not isinstance(self.orientation, bool),
             f"solver must be one of {sorted(SOLVER_NAMES)}": self.solver in SOLVER_NAMES,

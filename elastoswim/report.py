@@ -1,17 +1,20 @@
 """The report of ``elastoswim reproduce``: the paper's printed numbers beside both variants, and the figures.
 
-Each number in the table is read off the library's functions by a route independent of the stored
-coefficient it is compared with, so a "reproduced" mark means the library's model gives the printed
-value, not that a constant equals itself:
+Most numbers in the table are read off the library's functions by a route independent of the stored
+coefficient they are compared with, so a "reproduced" mark means the library's model gives the printed
+value, not that a constant equals itself; the two that are not (the paper's P3 coefficient and Faxen
+coefficient, which its variant stores and uses as printed) are marked as read back:
 
 - ``U_2``: the drag law ``U = f (1 + a_2/5)`` of the P2 shape, projected from ``surface_radius`` (the
   shape, not the stored velocity coefficient), checked against ``sphere_velocity``;
-- the aspect ratio: ``aspect_ratio`` at two eps, Richardson-extrapolated;
-- the P3 coefficient of ``s^(3)``: ``surface_radius`` projected on P3 (Gauss-Legendre);
+- the aspect ratio: ``aspect_ratio`` at three eps, Richardson-extrapolated;
+- the P3 coefficient of ``s^(3)``: ``surface_radius`` projected on P3 (Gauss-Legendre; for variant
+  "paper" this reads its stored ``s^(3)`` back);
 - the stresslet of ``v^(3)``: ``-r^2 v_r / (3 C^2 - 1)`` of ``fluid_velocity_term`` far away;
 - the paper's Faxen coefficient: the operator ``faxen_paper_elastic`` applied to the test field
-  ``(0, 0, z^2)`` (``Lap v_z = 2``);
-- the swimmer's Ubar: method "closed", built from the fields' monomials (not from the printed value).
+  ``(0, 0, z^2)`` (``Lap v_z = 2``; the operator is built from the stored coefficient: read back);
+- the swimmer's Ubar: method "closed", built from the fields' monomials (not from the printed value), at
+  ``SWIM_EPS``, ``SWIM_L``.
 """
 
 from __future__ import annotations
@@ -44,6 +47,10 @@ VARIANTS = ("paper", "consistent")
 # moderate eps (round-off ~1e-16 / eps^n); the aspect ratio is a ratio of them, so it is extrapolated.
 EPS = 0.1
 RICHARDSON_EPS = (4e-2, 2e-2, 1e-2)
+# Ubar is read at a small eps and a large L, where the closed form's leading powers dominate.
+SWIM_EPS, SWIM_L = 1e-3, 1e3
+# Rows whose paper value reads the stored coefficient back (no independent route): not "reproduced".
+READ_BACK = ("P3 coefficient of s^(3)", "Faxen F_B: c in (1/6 + c eps^2 f_B^2) Lap")
 
 
 def _legendre_projection(variant: str, degree: int, eps: float = EPS) -> float:
@@ -96,8 +103,8 @@ def paper_faxen_coefficient(eps: float = 0.1) -> float:
 
 
 def swimming(variant: str, power: int) -> float:
-    """``Ubar L^2 / eps^power`` of the sinusoid, method "closed", at eps = 1e-3, L = 1e3."""
-    eps, L = 1e-3, 1e3
+    """``Ubar L^2 / eps^power`` of the sinusoid, method "closed", at ``SWIM_EPS``, ``SWIM_L``."""
+    eps, L = SWIM_EPS, SWIM_L
     params = SwimmerParams(eps, L, Sinusoid(10.0))
     with warnings.catch_warnings():  # the drift of force actuation is the docs' subject, not the table's
         warnings.simplefilter("ignore", DriftWarning)
@@ -133,16 +140,16 @@ def paper_table() -> list[dict]:
             "replaced: Faxen law of the P2 shape (docs/physics.md 2)",
         ),
         (
-            "Ubar L^2 / eps^3 (sinusoid)",
+            f"Ubar L^2 / eps^3 (sinusoid, at eps = {SWIM_EPS:g}, L = {SWIM_L:g})",
             Fraction(24993, 136192),
             lambda variant: swimming(variant, 3),
-            "differs: consistent Ubar = (3/16) eps/L^2 (docs/physics.md 2)",
+            "differs: consistent Ubar = (3/16) eps/L^2, so (3/16)/eps^2 here (docs/physics.md 2)",
         ),
         (
-            "Ubar L^2 / eps (sinusoid)",
+            f"Ubar L^2 / eps (sinusoid, at eps = {SWIM_EPS:g}, L = {SWIM_L:g})",
             None,
             lambda variant: swimming(variant, 1),
-            "consistent leading order 3/16",
+            "consistent leading order 3/16; paper's is (24993/136192) eps^2 at this eps",
         ),
     ]
     table = []
@@ -160,19 +167,22 @@ def paper_table() -> list[dict]:
                 printed_exact=None if printed is None else str(printed),
                 **values,
                 reproduced=reproduced,
+                independent=name not in READ_BACK,
                 verdict=verdict,
             )
         )
     return table
 
 
-def full_order_section() -> tuple[list[str], dict]:
-    """The verdict of the full-order table (``elastoswim.full_order``): markdown lines and their data."""
+def full_order_section(quick: bool = False) -> tuple[list[str], dict]:
+    """The verdict of the full-order table (``elastoswim.full_order``): markdown lines and their data;
+    ``quick``: every other eps (each model value is a call of its own)."""
     from .calibrated import FIT_MIN_L, cross_validation, interior
+    from .full_order import EPS as TABLE_EPS
     from .full_order import compare, load_table
 
     table = load_table()
-    comparison = compare(table)
+    comparison = compare(table, eps=TABLE_EPS[1::2] if quick else TABLE_EPS)
     order = np.argsort(comparison.L)
     lines = [
         "## The full-order solution judges the variants",
@@ -180,7 +190,8 @@ def full_order_section() -> tuple[list[str], dict]:
         "Coupled finite-element solves of the whole quasi-static problem (`elastoswim.reference`,",
         f"docs/reference.md; stored in `elastoswim/reference/table.json`, resolution {table.meta['resolution']},",
         f"{table.meta['seconds'] / 3600:.1f} h to regenerate with `make reference`), against both variants at fixed L",
-        "(method `quadrature`, small stroke, force actuation; relative errors in parentheses). Cells beyond the",
+        "(method `quadrature`, small stroke, force actuation). In parentheses: beside the full solution its",
+        "absolute error bar, beside each model its relative error against the full solution. Cells beyond the",
         "largest load the table solved at that L are left out.",
         "",
         "| L | eps | Ubar full (error) | consistent | consistent closed | paper | calibrated, this L left out |",
@@ -271,13 +282,14 @@ def _fmt(value, exact=None) -> str:
 
 
 def _caption(script: Path | None, name: str) -> str:
+    """The first paragraph of the script's docstring, on one line (a first line may end mid-sentence)."""
     doc = ast.get_docstring(ast.parse(script.read_text())) if script is not None and script.exists() else None
-    return doc.strip().splitlines()[0] if doc else name
+    return " ".join(doc.strip().split("\n\n")[0].split()) if doc else name
 
 
 def write_report(out: Path, timings: dict, quick: bool, scripts: dict[str, Path]) -> Path:
     """``out/report.md`` and ``out/report.json``: the table and every figure in ``out`` with its caption
-    (the first docstring line of the script that drew it, ``scripts[stem]``)."""
+    (the first docstring paragraph of the script that drew it, ``scripts[stem]``)."""
     table = paper_table()
     figures = sorted(p.name for p in out.glob("*.png"))
     lines = [
@@ -285,19 +297,22 @@ def write_report(out: Path, timings: dict, quick: bool, scripts: dict[str, Path]
         "",
         "Variant `paper` is the published model (printed slips mended); variant `consistent` is the corrected",
         "model (docs/physics.md). Each library value is read off its functions by a route independent of the",
-        "stored coefficient (elastoswim/report.py); *(reproduced)* marks agreement with the printed number to "
-        f"{REPRODUCED:.0e}.",
+        "stored coefficient (elastoswim/report.py), except where marked *(the stored coefficient, read back)*:",
+        "there variant `paper` uses the printed number as given, so agreement checks only its transcription.",
+        f"*(reproduced)* marks agreement with the printed number to {REPRODUCED:.0e} by an independent route.",
         "",
         "| quantity | printed in the paper | library, paper | library, consistent | verdict |",
         "|---|---|---|---|---|",
     ]
     for row in table:
         mark = " (reproduced)" if row["reproduced"] else ""
+        if row["reproduced"] and not row["independent"]:  # agreement by construction: say so
+            mark = " (the stored coefficient, read back)"
         lines.append(
             f"| {row['quantity']} | {_fmt(row['printed'], row['printed_exact'])} | {_fmt(row['paper'])}{mark} | "
             f"{_fmt(row['consistent'])} | {row['verdict']} |"
         )
-    full_lines, full_data = full_order_section()
+    full_lines, full_data = full_order_section(quick)
     lines += ["", *full_lines, "", "## Figures", ""]
     for name in figures:
         lines += [f"### {_caption(scripts.get(Path(name).stem), name)}", "", f"![{name}]({name})", ""]

@@ -37,7 +37,6 @@ Closer, pass more: the functions raise unless ``2 terms alpha >= 36`` (``h = 1e-
 
 from __future__ import annotations
 
-import warnings
 from functools import cache
 
 import equinox as eqx
@@ -45,7 +44,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import FirstReflectionWarning, as_real, readable
+from ._validate import FirstReflectionWarning, as_real, readable, warn_user
 from .params import CONTACT
 
 # Neglected tail < ~1e-16 relative down to L = 2.01 (module docstring); a few hundred terms are cheap.
@@ -222,18 +221,18 @@ def first_reflection_error_near(L) -> float:
     return float(first_reflection_error(L, terms))
 
 
-def warn_first_reflection(L, where: str) -> None:
-    """Warn (concrete L only) when the swimmer's spheres are too close for the first reflection."""
+def warn_first_reflection(L, where: str, what: str = "the stroke's closest approach") -> None:
+    """Warn (concrete L only) when the spheres come too close for the first reflection: ``L`` the
+    smallest separation they reach (``what`` says which one it is)."""
     if isinstance(L, jax.core.Tracer):
         return
     L = float(np.min(np.asarray(L)))
     limit = REFLECTION_LIMIT
     if CONTACT < L < limit:
         error = first_reflection_error_near(L)
-        warnings.warn(
-            f"{where}: L = {L:.6g} < {limit:.3g}: the first reflection's pair mobility is off the exact "
-            f"two-sphere value (Stimson-Jeffery/Brenner) by {100 * error:.1f} % here, and more at the "
-            "stroke's closest approach; Ubar inherits an error of that order.",
+        warn_user(
+            f"{where}: {what} is L = {L:.6g} < {limit:.3g}, where the first reflection's pair mobility is "
+            f"off the exact two-sphere value (Stimson-Jeffery/Brenner) by {100 * error:.1f} %; Ubar "
+            "inherits an error of that order.",
             FirstReflectionWarning,
-            stacklevel=4,
         )

@@ -34,8 +34,8 @@ from ._validate import as_real, eps_failure, guard, is_concrete, readable, requi
 from .couplings import SPHERE_KINDS, pair_monomials, self_monomials
 from .cycle import METHODS, mean_velocity
 from .dynamics import CONTACT_MESSAGE, _integrate, final_state, simulate
-from .forcing import AbstractForcing, Fourier, Negated, cycle_mean
-from .params import CONTACT, SwimmerConfig, SwimmerParams
+from .forcing import AbstractForcing, Fourier, Negated, closest_approach, cycle_mean
+from .params import CONTACT, SwimmerConfig, SwimmerParams, length_failures, touches
 from .rigid_pair import warn_first_reflection
 
 LINK_KINDS = ("force", "length", "spring")
@@ -94,6 +94,8 @@ class Scene:
             or swimmer,
             "far_field is the swimmer's alone (its truncation pairs the two spheres' terms)": not model.far_field
             or swimmer,
+            "dynamics 'relaxing' is the two-sphere swimmer's so far (a relaxing sphere among several is not "
+            "built): use the quasi-static model": model.dynamics == "quasi-static" or swimmer,
             "model.actuation and model.orientation are the scene's links and layout: keep their defaults": model.actuation
             == "force"
             and model.orientation == 1,
@@ -171,10 +173,7 @@ class SceneParams(eqx.Module):
         nus = [f.nu for f in self.forcings()]
         return [
             eps_failure(self.eps),
-            (
-                ~jnp.all((self.lengths > CONTACT) & jnp.isfinite(self.lengths)),
-                "every link length must be finite and > 2: spheres of radius 1 overlap at L <= 2",
-            ),
+            *length_failures(self.lengths, "every link length"),
             (
                 ~jnp.all(jnp.stack([jnp.all(nu == nus[0]) for nu in nus])),
                 "every forcing of a scene must have the same frequency nu (one period for the cycle mean)",
@@ -418,18 +417,26 @@ def _quadrature(params: SceneParams, scene: Scene):
     """``(Ubar, mean power)`` of a scene whose links are all length links: every length is prescribed, so
     the velocities are functions of time alone and their cycle means trapezoidal quadratures over one
     period (``scene.model.quadrature_points``; spectral, the model's own values with no stroke
-    approximation); contact is checked at the quadrature's points."""
+    approximation); contact is checked at each link's closest approach (``forcing.closest_approach``)."""
     params = _validated(params)
     period, points, motion = params.period, scene.model.quadrature_points, _motion(params, scene)
-    t = jnp.arange(points) * (period / points)
-    closest = jnp.min(jax.vmap(lambda t: _link_lengths(t, params.lengths, params, scene))(t))
 
     def means(t):
         u, link_tension = motion(t, params.lengths)
         return jnp.stack([jnp.mean(u), _power(u, link_tension)])
 
-    out = eqx.error_if(cycle_mean(means, period, points), closest <= CONTACT, CONTACT_MESSAGE)
-    return guard(out, *params.failures())
+    return guard(_length_contact(cycle_mean(means, period, points), params, scene), *params.failures())
+
+
+def _length_contact(value, params: SceneParams, scene: Scene):
+    """``value`` carrying the error of a length link whose prescribed stroke reaches contact, at its
+    closest approach (between the time steps or quadrature points too: ``forcing.closest_approach``)."""
+    links = np.flatnonzero(_length_links(scene))
+    if not links.size:
+        return value
+    points = scene.model.quadrature_points
+    closest = jnp.stack([closest_approach(params.drives[i], params.lengths[i], 1.0, points) for i in links])
+    return eqx.error_if(value, touches(jnp.min(closest), params.lengths), CONTACT_MESSAGE)
 
 
 def _validated(params: SceneParams):
@@ -463,18 +470,30 @@ def scene_methods(scene: Scene) -> tuple[str, ...]:
     return METHODS if is_swimmer(scene) else _engine_methods(scene)
 
 
+def exact_method(scene: Scene, methods: tuple[str, ...] | None = None) -> str:
+    """The cheapest of ``methods`` (default ``scene_methods(scene)``) that is exact for the scene's model,
+    the default of the scene functions: "stroke" for the swimmer under a length link (its quadrature
+    along the prescribed stroke is the ODE's model), "quadrature" where every length is prescribed, the
+    ODE otherwise."""
+    methods = scene_methods(scene) if methods is None else methods
+    if is_swimmer(scene) and "stroke" in methods:
+        return "stroke" if scene.links == ("length",) else "ode"
+    return "quadrature" if "quadrature" in methods else "ode"
+
+
 def _engine_methods(scene: Scene) -> tuple[str, ...]:
     """The scene engine's methods: the quadrature where every length is prescribed, and the ODE."""
     return ("quadrature", "ode") if all(kind == "length" for kind in scene.links) else ("ode",)
 
 
 @readable
-def scene_mean_velocity(params: SceneParams, scene: Scene, method: str = "ode") -> jax.Array:
+def scene_mean_velocity(params: SceneParams, scene: Scene, method: str | None = None) -> jax.Array:
     """Cycle-mean velocity of the scene's centroid (units of U_ch, along e_z) by ``method`` (one of
-    ``scene_methods(scene)``): the ODE over ``scene.model.cycles`` periods, or the quadrature of a scene
-    whose lengths are all prescribed. jit-compiled once per scene, method and shapes; works under
+    ``scene_methods(scene)``; default ``exact_method(scene)``, the cheapest exact one): the ODE over
+    ``scene.model.cycles`` periods, or the quadrature of a scene whose lengths are all prescribed. jit-compiled once per scene, method and shapes; works under
     ``jax.grad`` and ``jax.vmap``. Under force and spring links the lengths may drift (the mean is the
     centroid's). The swimmer's scene runs ``mean_velocity`` itself (``as_swimmer``)."""
+    method = exact_method(scene) if method is None else method
     _check(params, scene, "scene_mean_velocity", method, scene_methods(scene))
     if is_swimmer(scene):
         swimmer, config = as_swimmer(params, scene)
@@ -507,7 +526,21 @@ def _warn(params: SceneParams, scene: Scene, where: str) -> None:
         return
     if "elastic" in scene.spheres:
         warn_expansion(elastic_peak(params, scene), params.eps, scene.model.order, where)
-    warn_first_reflection(params.lengths, where)
+    warn_first_reflection(
+        _closest_lengths(params, scene), where, "the closest approach of neighbours (length links' strokes)"
+    )
+
+
+def _closest_lengths(params: SceneParams, scene: Scene) -> np.ndarray:
+    """(N - 1,) host values: each length link's closest approach over a period, the others' length at
+    t = 0 (their motion is the ODE's, whose contact event guards it)."""
+    points = scene.model.quadrature_points
+    return np.array(
+        [
+            float(closest_approach(drive, rest, 1.0, points)) if kind == "length" else float(rest)
+            for kind, drive, rest in zip(scene.links, params.drives, params.lengths, strict=True)
+        ]
+    )
 
 
 def _solve(params: SceneParams, scene: Scene, saveat=None, work: bool = False):
@@ -522,7 +555,7 @@ def _solve(params: SceneParams, scene: Scene, saveat=None, work: bool = False):
         scene.model,
     )
     ys = final_state(*problem) if saveat is None else _integrate(*problem, saveat)
-    return guard(ys, *params.failures())
+    return guard(_length_contact(ys, params, scene), *params.failures())
 
 
 @eqx.filter_jit
@@ -545,14 +578,17 @@ class SceneMeans(eqx.Module):
 
 
 @readable
-def scene_means(params: SceneParams, scene: Scene, method: str = "ode") -> SceneMeans:
+def scene_means(params: SceneParams, scene: Scene, method: str | None = None) -> SceneMeans:
     """Ubar and the mean power of the links, in one solve (``method`` as ``scene_mean_velocity``, the
     swimmer's scene by the scene engine: its "ode" and, with a length link, "quadrature"; its velocity
     then equals the swimmer's program to round-off). For a stroke of least power, or a design under a
     power bound."""
+    method = exact_method(scene, _engine_methods(scene)) if method is None else method
     _check(params, scene, "scene_means", method, _engine_methods(scene))
-    if scene.model.variant == "calibrated" or scene.model.far_field:
-        raise ValueError("scene_means: the scene engine has no variant 'calibrated' or far_field")
+    if scene.model.variant == "calibrated" or scene.model.far_field or scene.model.dynamics != "quasi-static":
+        raise ValueError(
+            "scene_means: the scene engine has no variant 'calibrated', far_field or dynamics 'relaxing'"
+        )
     ubar, power = _scene_means(params, scene, method, True)
     _warn(params, scene, "scene_means")
     return SceneMeans(ubar, power)
@@ -612,6 +648,7 @@ __all__ = [
     "arm_stroke",
     "as_swimmer",
     "elastic_peak",
+    "exact_method",
     "is_swimmer",
     "scene_mean_velocity",
     "scene_means",

@@ -29,7 +29,7 @@ def rng():
 def cli():
     """``cli(*args)``: run ``python -m elastoswim *args`` in a subprocess; the CompletedProcess."""
 
-    def run(*args, timeout=600):
+    def run(*args, timeout=None):
         return subprocess.run(
             [sys.executable, "-m", "elastoswim", *args], capture_output=True, text=True, timeout=timeout
         )

@@ -10,7 +10,21 @@ import pytest
 
 
 def test_ubar_json_and_gradients(cli):
-    result = cli("ubar", "--eps", "0.1", "--L", "10", "--nu", "10", "--method", "closed", "--grad", "--json")
+    result = cli(
+        "ubar",
+        "--eps",
+        "0.1",
+        "--L",
+        "10",
+        "--nu",
+        "10",
+        "--method",
+        "closed",
+        "--variant",
+        "paper",
+        "--grad",
+        "--json",
+    )
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     np.testing.assert_allclose(data["ubar"], 24993 / 136192 * 1e-3 / 100, rtol=1e-12)
@@ -19,18 +33,15 @@ def test_ubar_json_and_gradients(cli):
 
 
 def test_ubar_auto_reports_the_chosen_method_and_meets_its_tolerance(cli):
-    result = cli(
-        "ubar", "--method", "auto", "--tol", "1e-2", "--variant", "consistent", "--L", "40", "--json"
-    )
+    result = cli("ubar", "--method", "auto", "--tol", "1e-2", "--L", "40", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["method"] in ("closed", "quadrature", "stroke") and data["estimated_error"] <= 1e-2
     import elastoswim as es
     from elastoswim.choose import reference_velocity
 
-    reference = reference_velocity(
-        es.SwimmerParams(0.1, 40.0, es.Sinusoid(10.0)), es.SwimmerConfig(variant="consistent")
-    )
+    assert data["variant"] == "consistent" and data["dynamics"] == "quasi-static"  # the defaults
+    reference = reference_velocity(es.SwimmerParams(0.05, 40.0, es.Sinusoid(1.0)), es.SwimmerConfig())
     assert abs(data["ubar"] / reference - 1) <= 1e-2
 
 
@@ -56,11 +67,11 @@ def test_sweep_json_equals_the_library(cli):
 def test_sweep_quick_draws_a_progress_bar_and_prints_a_table(cli):
     result = cli("sweep", "--quick", "--method", "ode")
     assert result.returncode == 0, result.stderr
-    assert "chunks" in result.stderr and "eps = 0.05, nu = 10:" in result.stdout
+    assert "chunks" in result.stderr and "eps = 0.01, nu = 1:" in result.stdout
 
 
 def test_optimise_quick_json(cli):
-    result = cli("optimise", "--quick", "--harmonics", "3", "--odd-only", "--json")
+    result = cli("optimise", "--quick", "--harmonics", "3", "--odd-only", "--variant", "paper", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert len(data["cos"]) == len(data["sin"]) == 3 and data["sin"][1] == 0.0 and data["cos"][1] == 0.0
@@ -84,13 +95,14 @@ def test_optimise_draws_a_progress_bar(cli):
     "args, reason",
     [
         (("ubar", "--eps", "-0.1"), "eps must be finite and >= 0"),
-        (("ubar", "--method", "auto", "--tol", "-1"), "tol must be > 0"),
-        (("sweep", "--L", "1.5", "10"), "L must be finite and > 2"),
+        (("ubar", "--method", "auto", "--tol", "-1"), "tol must be a number > 0"),
+        (("sweep", "--L", "1.5", "10"), "L must be > 2"),
         (("sweep", "--eps"), "expected at least one argument"),
         (("optimise", "--harmonics", "0"), "--harmonics must be >= 1"),
         (("optimise", "--f-max", "-1"), "f_max"),
         (("optimise", "--L", "2.3"), "leaves no stroke above min_separation"),
-        (("ubar", "--L", "1.5"), "L must be finite and > 2"),
+        (("ubar", "--L", "1.5"), "L must be > 2"),
+        (("ubar", "--variant", "paper", "--dynamics", "relaxing"), "needs variant 'consistent'"),
         (("ubar", "--method", "magic"), "invalid choice"),
         (("ubar", "--eps", "abc"), "invalid float value"),
         (("nonsense",), "invalid choice"),
@@ -137,3 +149,29 @@ def test_ubar_calibrated(cli):
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["variant"] == "calibrated" and data["ubar"] > 0
+
+
+def test_warnings_are_one_line_each_and_quiet_silences_them(cli):
+    """A default ubar under force actuation drifts (DriftWarning): one line ``warning: ...``, no path, no
+    code; ``--quiet`` prints none."""
+    result = cli("ubar", "--method", "closed")
+    assert result.returncode == 0, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert lines and all(line.startswith("warning: ") for line in lines), lines
+    assert ".py:" not in result.stderr
+    quiet = cli("ubar", "--method", "closed", "--quiet")
+    assert quiet.returncode == 0 and quiet.stderr == ""
+
+
+def test_reproduce_into_an_existing_file_is_a_clean_error(cli, tmp_path):
+    target = tmp_path / "taken"
+    target.write_text("")
+    result = cli("reproduce", "--quick", "--out", str(target))
+    assert result.returncode == 2 and "not a folder" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_relaxing_dynamics_from_the_command_line(cli):
+    args = ("ubar", "--eps", "0.1", "--nu", "10", "--L", "20", "--method", "closed", "--json", "--quiet")
+    relaxing = json.loads(cli(*args, "--dynamics", "relaxing").stdout)
+    quasi_static = json.loads(cli(*args).stdout)
+    assert relaxing["dynamics"] == "relaxing" and 0.3 < relaxing["ubar"] / quasi_static["ubar"] < 0.34

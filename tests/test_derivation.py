@@ -1,13 +1,13 @@
 """The sympy derivations regenerate the exact coefficients stored in elastoswim.constants.
 
 The shape-mode fields and the coupling coefficients (strain translation G_n, the squirmer) are derived
-in every run. The full elastic-sphere derivation (orders 1-3, both balances) takes ~10 minutes: it runs
-with ``make derive`` or ``ELASTOSWIM_SLOW=1``; in every run its equations are checked instead by
+in every run. The full elastic-sphere derivation (orders 1-3, both balances) and the swimming coefficients beyond the
+first reflection take 20-40 minutes of sympy: they are marked slow (``make derive`` or ``make test-all``);
+in every run the equations are checked instead by
 autodiff (tests/test_solid.py: Piola balance, det F = 1, Nanson traction, no-slip, centroid gauge).
 """
 
 import importlib.util
-import os
 import sys
 from pathlib import Path
 
@@ -35,7 +35,7 @@ def test_coupling_coefficients_are_regenerated():
     assert load("interactions").compare(ambient=False) == []
 
 
-@pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="minutes of sympy: make derive")
+@pytest.mark.slow  # minutes of sympy: make derive, or make test-all
 def test_elastic_sphere_and_ambient_deformation_are_regenerated():
     assert load("elastic_sphere").compare() == []
     assert load("interactions").compare(ambient=True) == []
@@ -57,6 +57,6 @@ def test_mobility_of_a_p2_shape_from_the_spheroid_and_the_strained_stresslet():
     )
 
 
-@pytest.mark.skipif(not os.environ.get("ELASTOSWIM_SLOW"), reason="minutes of sympy: make derive")
+@pytest.mark.slow  # minutes of sympy: make derive, or make test-all
 def test_swimming_coefficients_beyond_the_first_reflection_are_regenerated():
     assert load("strain_coupling").compare() == []

@@ -51,9 +51,12 @@ def test_report_embeds_every_figure_and_its_numbers_are_the_librarys(report):
             assert (row[key] is None) == (again[key] is None)
             if row[key] is not None:
                 np.testing.assert_allclose(row[key], again[key], rtol=1e-12)
-    # the marks: every printed number is reproduced by variant "paper" and none by variant "consistent"
+    # the marks: every printed number is reproduced by variant "paper" and none by variant "consistent";
+    # "(reproduced)" only where the route is independent, the rest marked as read back
     printed = [row for row in data["table"] if row["printed"] is not None]
-    assert all(row["reproduced"] for row in printed) and text.count("(reproduced) |") == len(printed)
+    independent = [row for row in printed if row["independent"]]
+    assert all(row["reproduced"] for row in printed) and text.count("(reproduced) |") == len(independent)
+    assert text.count("(the stored coefficient, read back) |") == len(printed) - len(independent) > 0
     assert not any(
         row["consistent"] is not None and abs(row["consistent"] / row["printed"] - 1) < 1e-3
         for row in printed

@@ -45,6 +45,20 @@ def parse_args(description: str, argv=None) -> argparse.Namespace:
     return args
 
 
+# Labels of a log L axis over the full-order table's separations (2.5 to 20) and a little beyond.
+L_TICKS = (2.5, 5, 10, 20, 40)
+
+
+def label_log_axis(axis, ticks=L_TICKS) -> None:
+    """Label a log axis at ``ticks`` alone (call after ``set_xscale("log")``): over less than a decade
+    matplotlib also labels the minor ticks, and their labels print over each other."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter  # here: workers never draw
+
+    axis.set_major_locator(FixedLocator(ticks))
+    axis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def save(fig, path: Path) -> None:
     fig.savefig(path, dpi=150, bbox_inches="tight")
     print(f"wrote {path}")
@@ -57,8 +71,8 @@ def _ubar(method: str, config):
 
 
 def mean_velocity_batch(method: str, eps, L, nu, config=None):
-    """Ubar of the sinusoid ``sin(nu t)`` over paired arrays eps, L, nu (nu may be a scalar): one sweep."""
-    config = es.SwimmerConfig() if config is None else config
+    """Ubar of the sinusoid ``sin(nu t)`` over paired arrays eps, L, nu (nu may be a scalar): one sweep (the paper's model unless ``config``)."""
+    config = es.SwimmerConfig(variant="paper") if config is None else config
     eps, L, nu = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (eps, L, nu)))
     batch = es.SwimmerParams(
         jnp.asarray(eps), jnp.asarray(L), es.Sinusoid(jnp.asarray(nu), jnp.ones(nu.shape))

@@ -11,8 +11,9 @@ errors, the converged limit of each cheaper model against the reference (far fie
 small stroke: quadrature at fixed L; stroke to first order: the quadrature along L(t); truncation in eps:
 order 1, 2, full mode). Step line: the Pareto front of
 the total error. Also writes accuracy_cost.json (every measured point). The two variants compile in two
-processes (two cores) and are timed in alternating rounds, one process at a time. ``--quick``: one point
-per solver (no dopri5; kvaerno5 in the first variant only), L = 10, fewer batches.
+processes (two cores) and are timed in alternating rounds, one process at a time. ``--quick`` (a smoke
+test): one point per method, the ODE only by dopri8 (the reference's check) and constant-step heun, L = 10,
+fewer batches.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ FLOOR = 1e-16  # errors below (exact zeros) are drawn here
 REFERENCE = dict(solver="dopri8", rtol=1e-13, atol=1e-16)
 CHECK = dict(solver="dopri8", rtol=1e-12, atol=1e-15)  # also a point of the dopri8 family
 QUADRATURE_LIMIT = 256
-ROUNDS = {True: 5, False: 7}  # timing rounds (batches per configuration), by --quick
+ROUNDS = {True: 3, False: 7}  # timing rounds (batches per configuration), by --quick
 STYLE = {  # family: (colour, marker, line style, legend label)
     "closed": ("C3", "*", "none", "closed form (far field, small stroke)"),
     "quadrature": ("C0", "s", ":", "quadrature, N points (full fields, fixed L)"),
@@ -69,7 +70,7 @@ def plan(variant: str, quick: bool) -> list[Job]:
         Job("closed", "exact", "closed", base),
     ]
     points = {
-        "quadrature": (5, 8) if quick else (5, 6, 8, 64),
+        "quadrature": (5,) if quick else (5, 6, 8, 64),
         "stroke": (8,) if quick else (5, 6, 8, 16, 64),
     }
     for method, ns in points.items():
@@ -82,10 +83,9 @@ def plan(variant: str, quick: bool) -> list[Job]:
             )
         )
         jobs += [Job(method, f"N={n}", method, base.replace(quadrature_points=n)) for n in ns]
-    # --quick: one point per solver; the implicit kvaerno5 (slowest to compile) in the first variant only.
-    quick_kvaerno5 = (1e-6,) if variant == VARIANTS[0] else ()
+    # --quick: each ODE compile costs seconds, so only the check (dopri8 rtol 1e-12, which analyse needs).
     adaptive = (
-        {"tsit5": (1e-6,), "dopri8": (1e-12,), "kvaerno5": quick_kvaerno5}
+        {"dopri8": (1e-12,)}
         if quick
         else {
             "tsit5": (1e-4, 1e-6, 1e-8, 1e-10, 1e-12),
@@ -406,13 +406,15 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
                     ms=size,
                 )
             if family in ("quadrature", "stroke"):
-                for p in pts[:4]:  # the first few N: their numerical errors crowd further down
-                    ax.annotate(
+                side = 1 if family == "quadrature" else -1  # the two families' points can coincide
+                for k, p in enumerate(pts[:4]):  # the first few N: their numerical errors crowd further down
+                    ax.annotate(  # quadrature right, stroke left; neighbours alternately lower and higher
                         p["setting"][2:],
                         (p["ms"], max(p["numerical_error"], FLOOR)),
                         fontsize=6,
                         color=colour,
-                        xytext=(5, -2),
+                        xytext=(5 * side, -2 if k % 2 == 0 else 5),
+                        ha="left" if side > 0 else "right",
                         textcoords="offset points",
                     )
         front = panel["front"]
@@ -428,15 +430,15 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
             label="Pareto front of the total error (non-dominated points)",
         )
         handles.setdefault(h.get_label(), h)
-        for p in front:
-            if p["method"] == "ode":
-                ax.annotate(
-                    f"{p['family'].replace(' constant', '')} {p['setting']}",
-                    (p["ms"], y[front.index(p)]),
-                    fontsize=6.5,
-                    xytext=(5, -9),
-                    textcoords="offset points",
-                )
+        ode_front = [(p, error) for p, error in zip(front, y, strict=True) if p["method"] == "ode"]
+        for k, (p, error) in enumerate(ode_front):  # alternately below and above: neighbours sit close
+            ax.annotate(
+                f"{p['family'].replace(' constant', '')} {p['setting']}",
+                (p["ms"], error),
+                fontsize=6.5,
+                xytext=(5, -9) if k % 2 == 0 else (5, 4),
+                textcoords="offset points",
+            )
         groups = {}
         for name, m in panel["model"].items():
             groups.setdefault(f"{max(m['error'], FLOOR):.3e}", []).append(name.split(":")[0])
@@ -447,8 +449,8 @@ def plot(panels: dict, overhead_ms: float, path) -> None:
             text = f"model error, {' = '.join(names)}: {error:.2g}" + (
                 " (Ubar = 0)" if names[0].startswith("order") and error == 1.0 else ""
             )
-            ax.text(
-                0.99,
+            ax.text(  # ends short of the right edge, where the full-order solution's marker sits
+                0.94,
                 error,
                 text,
                 transform=ax.get_yaxis_transform(),

@@ -17,7 +17,7 @@ from elastoswim.couplings import laurent_sum, swimming_coefficients
 from elastoswim.full_order import load_table
 from elastoswim.params import SwimmerConfig
 
-from ._common import parse_args, run_as_program, save
+from ._common import label_log_axis, parse_args, run_as_program, save
 
 
 def main(argv=None) -> None:
@@ -74,6 +74,8 @@ def main(argv=None) -> None:
         ax.set_xscale("log")
         ax.set_xlabel("L")
         ax.legend(fontsize=7)
+    for ax in (ax1, ax3, err):
+        label_log_axis(ax.xaxis)
     err.set_xlabel("L")
     err.set_ylabel("|model / full - 1|")
     err.set_title("distance from the full solution")

@@ -26,7 +26,7 @@ from elastoswim import rigid_pair as ts
 from elastoswim._validate import EXPANSION_WARN
 from elastoswim.constants import VARIANTS
 
-from ._common import mean_velocity_batch, parse_args, run_as_program, save
+from ._common import label_log_axis, mean_velocity_batch, parse_args, run_as_program, save
 
 EPS = 0.1
 
@@ -98,19 +98,17 @@ def expansion_panel(ax) -> None:
 
 
 def ode_panels(ax_cycles, ax_nu, quick: bool) -> None:
-    length = es.SwimmerConfig(actuation="length")
+    length = es.SwimmerConfig(variant="paper", actuation="length")
     exact = length.replace(quadrature_points=256)
-    cycles = [1, 8] if quick else [1, 2, 4, 8, 16, 32, 64]
-    nus = np.geomspace(1.0, 1e3, 4 if quick else 10)
+    cycles = [1, 2] if quick else [1, 2, 4, 8, 16, 32, 64]  # each count compiles anew
+    nus = np.geomspace(1.0, 1e3, 3 if quick else 10)
     settings = (
-        [("tsit5", 1e-6), ("tsit5", 1e-10)]
+        [("tsit5", 1e-6)]
         if quick
         else [("tsit5", 1e-6), ("tsit5", 1e-8), ("tsit5", 1e-10), ("dopri5", 1e-8), ("dopri8", 1e-8)]
     )
     p = es.SwimmerParams(EPS, 10.0, es.Sinusoid(10.0))
-    colours = (
-        ["C1", "C2", "C4", "C3", "C0"] if not quick else ["C1", "C4"]
-    )  # one per setting, kept across modes
+    colours = ["C1", "C2", "C4", "C3", "C0"] if not quick else ["C1"]  # one per setting, kept across modes
     for (solver, rtol), colour in zip(settings, colours, strict=True):
         config = length.replace(solver=solver, rtol=rtol, atol=rtol * 1e-3, max_steps=1_000_000)
         errors = [
@@ -136,6 +134,7 @@ def ode_panels(ax_cycles, ax_nu, quick: bool) -> None:
         ax_nu.loglog(
             nus, np.maximum(errors, 1e-16), "o-", color=colour, ms=3, label=f"{solver}, rtol {rtol:g}"
         )
+    label_log_axis(ax_cycles.xaxis, cycles)
     ax_cycles.set_xlabel("cycles integrated")
     ax_cycles.set_ylabel("relative error of Ubar")
     ax_cycles.set_title(r"(e) long runs: $L = 10$, $\nu = 10$, length actuation", fontsize=9)
@@ -146,13 +145,14 @@ def ode_panels(ax_cycles, ax_nu, quick: bool) -> None:
     ax_nu.legend(fontsize=7)
 
 
-def full_order_panels(axes) -> None:
+def full_order_panels(axes, quick: bool) -> None:
     """(g), (h): |model / full - 1| of each variant over the stored table's (L, eps), with 1 % and 10 % lines."""
     from matplotlib.colors import LogNorm
 
+    from elastoswim.full_order import EPS as TABLE_EPS
     from elastoswim.full_order import compare
 
-    comparison = compare()
+    comparison = compare(eps=TABLE_EPS[1::2] if quick else TABLE_EPS)  # each model value is a separate call
     order = np.argsort(comparison.L)
     L, eps = comparison.L[order], comparison.eps
     for ax, variant, label in zip(axes, VARIANTS, "gh", strict=True):
@@ -165,6 +165,7 @@ def full_order_panels(axes) -> None:
             ax.clabel(lines, fmt={0.01: "1 %", 0.1: "10 %"}, fontsize=7)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        label_log_axis(ax.xaxis)
         ax.set_xlabel("L")
         ax.set_ylabel(r"$\epsilon$")
         ax.set_title(f"({label}) variant {variant} against the full solution", fontsize=9)
@@ -173,13 +174,13 @@ def full_order_panels(axes) -> None:
 
 def main(argv=None) -> None:
     args = parse_args(__doc__.splitlines()[0], argv)
-    n = 8 if args.quick else 24
+    n = 6 if args.quick else 24
     Ls, nus = np.geomspace(3.0, 60.0, n), np.geomspace(0.5, 50.0, n)
     L_grid, nu_grid = np.meshgrid(Ls, nus, indexing="ij")
     # The leading-order stroke of the sinusoid reaches L - 4/nu; the library refuses contact there.
     feasible = L_grid - 4 / nu_grid > es.params.CONTACT + 0.05
     reference = np.full(feasible.shape, np.nan)
-    config = es.SwimmerConfig(solver="dopri8", rtol=1e-12, atol=1e-15)
+    config = es.SwimmerConfig(variant="paper", solver="dopri8", rtol=1e-12, atol=1e-15)
     reference[feasible] = mean_velocity_batch("ode", EPS, L_grid[feasible], nu_grid[feasible], config)
 
     fig, axes = plt.subplots(3, 3, figsize=(16, 13.5))
@@ -199,7 +200,7 @@ def main(argv=None) -> None:
         error_map(axes[0, 2], fig, Ls, nus, "stroke", reference, feasible, "(c) stroke quadrature vs ODE")
         expansion_panel(axes[1, 0])
         ode_panels(axes[1, 1], axes[1, 2], args.quick)
-        full_order_panels(axes[2, :2])
+        full_order_panels(axes[2, :2], args.quick)
     axes[2, 2].axis("off")
     fig.suptitle("Where each method fails (every failure region raises an error or a warning)")
     fig.tight_layout()

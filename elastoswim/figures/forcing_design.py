@@ -2,6 +2,7 @@
 
 Fourier forcing with K = 16 harmonics (odd ones only, so <f^3> = 0), |f| <= 1, eps = 0.1, L = 10, nu = 10.
 Panels: initial and optimised f(t); the stroke L(t) of one ODE cycle; Ubar against the optimiser's step.
+``--quick``: variant "paper" only, 50 steps.
 """
 
 from __future__ import annotations
@@ -20,12 +21,14 @@ COLOURS = {"paper": "C3", "consistent": "C0"}
 
 def main(argv=None) -> None:
     args = parse_args(__doc__.splitlines()[0], argv)
-    steps = 200 if args.quick else 1000
+    steps = 50 if args.quick else 1000
+    variants = list(COLOURS)[:1] if args.quick else list(COLOURS)  # --quick: each variant compiles anew
     start = es.SwimmerParams(EPS, L, es.Fourier.from_sinusoid(NU, K))
     t = jnp.linspace(0.0, float(start.forcing.period), 400)
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
     axes[0].plot(t, start.forcing(t), color="0.5", ls="--", label="sinusoid (start)")
-    for variant, colour in COLOURS.items():
+    for variant in variants:
+        colour = COLOURS[variant]
         config = es.SwimmerConfig(variant=variant)
         result = es.optimise_forcing(start, config=config, steps=steps, odd_harmonics_only=True)
         u0 = float(es.mean_velocity(start, "closed", config))

@@ -16,7 +16,7 @@ import numpy as np
 
 from elastoswim.full_order import EPS, compare
 
-from ._common import parse_args, run_as_program, save
+from ._common import label_log_axis, parse_args, run_as_program, save
 
 STYLE = {"consistent": "C0", "paper": "C3"}
 
@@ -31,6 +31,8 @@ def main(argv=None) -> None:
     colours = plt.cm.viridis(np.linspace(0.1, 0.85, len(comparison.eps)))
     for j, (e, colour) in enumerate(zip(comparison.eps, colours, strict=True)):
         full, error = comparison.full[order, j], comparison.error[order, j]
+        if not np.isfinite(full).any():  # beyond every L's largest load: no points to label
+            continue
         left.errorbar(
             L[order],
             full * L[order] ** 2 / e,
@@ -61,17 +63,20 @@ def main(argv=None) -> None:
                 )
     left.axhline(3 / 16, color="k", ls="--", lw=0.8, label="consistent, closed: 3/16")
     left.set_xscale("log")
+    label_log_axis(left.xaxis)
     left.set_xlabel("L")
     left.set_ylabel(r"$\bar U L^2/\epsilon$")
     left.set_title("full solution (points) and variant consistent (lines)")
     left.legend(fontsize=7)
-    for i in order[:: max(len(order) // 3, 1)]:
+    # The smallest and largest L only: beyond L ~ 4 the curves coincide to < 1 % and hide each other.
+    for i, style in zip(order[[0, -1]], ("o-", "s--"), strict=True):
         finite = np.isfinite(comparison.full[i])
         middle.loglog(
             comparison.eps[finite],
             comparison.full[i, finite] * L[i] ** 2 / comparison.eps[finite] ** 3,
-            "o-",
+            style,
             ms=4,
+            mfc="none",
             label=f"full solution, L = {L[i]:g}",
         )
     middle.axhline(24993 / 136192, color=STYLE["paper"], lw=1.5, label="paper: 24993/136192")
@@ -82,6 +87,7 @@ def main(argv=None) -> None:
     for level in (0.01, 0.1):
         right.axhline(level, color="grey", lw=0.6, ls=":")
     right.set_yscale("log")
+    label_log_axis(right.xaxis)
     right.set_xlabel("L")
     right.set_ylabel("|model / full - 1|")
     right.set_title(r"relative error (darker: larger $\epsilon$)")

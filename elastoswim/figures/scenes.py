@@ -11,7 +11,8 @@ stroke: the rigid spheres do not move, the elastic scene swims at O(eps)) and a 
 Third: three rigid spheres, equal arms ``l + d cos(nu t + phi_i)`` scaled to one mean power
 (``stroke_at_power``), Ubar against the phase lag, divided by its value at a quarter period (points: the
 scene's quadrature at l = 20 and 80), beside the leading-order law ``2 sin(phi)/(2 + cos(phi))`` (line):
-the best stroke is two thirds of a period (dashed), less ``(sqrt(3)/4)/l``.
+the best stroke is two thirds of a period (dashed), less ``(sqrt(3)/4)/l``. ``--quick`` (a smoke test):
+one separation, 4 cycles (the transient not yet gone), the elastic sphere at the rear only, fewer points.
 """
 
 from __future__ import annotations
@@ -27,10 +28,11 @@ from ._common import parse_args, run_as_program, save
 
 
 def spring_panel(ax, quick: bool) -> None:
-    nu = 10.0  # tau <= 1: the start's transient dies within the cycles
-    scene = es.Scene(("rigid",) * 3, ("length", "spring"), es.SwimmerConfig(variant="consistent", cycles=16))
-    omega_tau = np.geomspace(0.1, 10.0, 5 if quick else 13)
-    for l, marker in ((20.0, "o"), (80.0, "s")):
+    nu = 10.0  # tau <= 1: the start's transient dies within the cycles (--quick: mostly, a smoke test)
+    config = es.SwimmerConfig(variant="consistent", cycles=4 if quick else 16)
+    scene = es.Scene(("rigid",) * 3, ("length", "spring"), config)
+    omega_tau = np.geomspace(0.1, 10.0, 4 if quick else 13)
+    for l, marker in ((20.0, "o"),) if quick else ((20.0, "o"), (80.0, "s")):
         d = 0.01 * l
         law = (2 / l**2 - 1 / (2 * l) ** 2) / 12 * d**2 * nu
 
@@ -58,11 +60,12 @@ def _three_sphere(eps, phases, scene, nu=1.0):
 
 def elastic_panel(ax, quick: bool) -> None:
     eps = jnp.asarray(np.geomspace(0.01, 0.1, 2 if quick else 5))
+    placements = ((("elastic", "rigid", "rigid"), "C0"), (("rigid", "elastic", "rigid"), "C3"))
     model = es.SwimmerConfig(variant="consistent", sliding=False)
     rigid = es.Scene(("rigid",) * 3, ("length", "length"), model)
     strokes = (((0.0, 0.0), "-o", "in phase"), ((np.pi / 2, 0.0), "--s", "quarter period"))
     baseline = {phases: _three_sphere(0.0, phases, rigid) for phases, _, _ in strokes}  # no eps in it
-    for spheres, colour in ((("elastic", "rigid", "rigid"), "C0"), (("rigid", "elastic", "rigid"), "C3")):
+    for spheres, colour in placements[:1] if quick else placements:  # --quick: each scene compiles anew
         scene = es.Scene(spheres, ("length", "length"), model)
         where = "rear" if spheres[0] == "elastic" else "middle"
         for phases, style, name in strokes:
@@ -78,7 +81,7 @@ def elastic_panel(ax, quick: bool) -> None:
 
 def power_panel(ax, quick: bool) -> None:
     scene = es.Scene(("rigid",) * 3, ("length", "length"), es.SwimmerConfig(variant="consistent"))
-    lags = np.linspace(0.2, np.pi - 0.2, 7 if quick else 25)
+    lags = np.linspace(0.2, np.pi - 0.2, 5 if quick else 25)
     for l, marker in ((20.0, "o"),) if quick else ((20.0, "o"), (80.0, "s")):
 
         def ubar(lag, l=l):
@@ -100,7 +103,7 @@ def power_panel(ax, quick: bool) -> None:
 
 
 def main(argv=None) -> None:
-    args = parse_args(__doc__.splitlines()[0], argv)
+    args = parse_args(" ".join(__doc__.split("\n\n")[0].split()), argv)  # the first line ends mid-sentence
     fig, (left, right, third) = plt.subplots(1, 3, figsize=(16, 4.2))
     spring_panel(left, args.quick)
     elastic_panel(right, args.quick)

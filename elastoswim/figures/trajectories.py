@@ -18,13 +18,13 @@ EPS, L, NU = 0.1, 10.0, 2.0
 
 def main(argv=None) -> None:
     args = parse_args(__doc__.splitlines()[0], argv)
-    cycles = 3 if args.quick else 8
+    cycles = 2 if args.quick else 8
     params = es.SwimmerParams(EPS, L, es.Sinusoid(NU))
-    config = es.SwimmerConfig(cycles=cycles, saves_per_cycle=64)
+    config = es.SwimmerConfig(variant="paper", cycles=cycles, saves_per_cycle=64)
     tr = es.simulate(params, config)
     t = np.asarray(tr.ts)
     midpoint = (np.asarray(tr.z_a) + np.asarray(tr.z_b)) / 2 - L / 2
-    closed = float(es.mean_velocity(params, "closed"))
+    closed = float(es.mean_velocity(params, "closed", config))
     ode = float(es.mean_velocity(params, "ode", config))
 
     fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)

@@ -6,6 +6,8 @@ import math
 
 # Unit spheres touch at a centre distance of 2 (R0).
 CONTACT = 2.0
+# The coarsest element size on a unit sphere that still resolves it (a few elements a quadrant).
+COARSEST_RESOLUTION = 0.5
 
 
 class ConvergenceError(RuntimeError):
@@ -49,3 +51,22 @@ def check_positive(name: str, value) -> float:
     if value <= 0:
         raise ValueError(f"{name} must be > 0, got {value}")
     return value
+
+
+def check_resolution(resolution) -> float:
+    """An element size on the unit spheres, ``0 < resolution <= COARSEST_RESOLUTION`` (R0)."""
+    resolution = check_positive("resolution", resolution)
+    if resolution > COARSEST_RESOLUTION:
+        raise ValueError(
+            f"resolution (element size on the unit spheres) must be <= {COARSEST_RESOLUTION}, got {resolution}"
+        )
+    return resolution
+
+
+def check_iteration(tol, max_iterations) -> tuple[float, int]:
+    """A solve's ``tol`` (finite, > 0) and ``max_iterations`` (an int >= 1): checked before any meshing, so
+    a bad value is refused at once (``max_iterations=0`` would never stop, a NaN ``tol`` never converge)."""
+    tol = check_positive("tol", tol)
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or max_iterations < 1:
+        raise ValueError(f"max_iterations must be an int >= 1, got {max_iterations!r}")
+    return tol, max_iterations

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import check_eps, finite
+from ._checks import check_eps, check_iteration, finite
 from .pair import PairModel, PairSolution
 
 
@@ -100,7 +100,10 @@ class MeanVelocityTable:
     seconds: float
 
 
-def _model(L, model: PairModel | None, options: dict) -> PairModel:
+def _model(L, model: PairModel | None, options: dict, tol: float) -> PairModel:
+    """``model`` (checked against L), or one built from ``options``; ``tol`` checked first, before any
+    meshing."""
+    check_iteration(tol, 1)
     if model is not None:
         if model.L != L:
             raise ValueError(f"model is of L = {model.L}, asked for L = {L}")
@@ -111,8 +114,8 @@ def _model(L, model: PairModel | None, options: dict) -> PairModel:
 def even_part(eps, L, f, *, model: PairModel | None = None, tol: float = 1e-8, **options) -> EvenPart:
     """``U_even(f) = (U_mid(f) + U_mid(-f))/2`` from two solves on one base mesh (``model``, or one built
     from ``options``: ``resolution``, ``r_out``, ``growth``)."""
-    model = _model(L, model, options)
     f = finite("f", f)
+    model = _model(L, model, options, tol)
     plus, minus = model.solve(eps, f, tol=tol), model.solve(eps, -f, tol=tol)
     return EvenPart(0.5 * (plus.U_mid + minus.U_mid), plus, minus, plus.seconds + minus.seconds)
 
@@ -127,7 +130,7 @@ def mean_velocity(
             f"points must be an even int >= 2 (the estimate uses every other node), got {points!r}"
         )
     eps = check_eps(eps)
-    model = _model(L, model, options)
+    model = _model(L, model, options, tol)
     start = time.perf_counter()
     phases = 0.5 * np.pi * np.arange(1, points + 1) / points
     values = np.array([even_part(eps, L, math.sin(phi), model=model, tol=tol).value for phi in phases])
@@ -153,7 +156,7 @@ def fit_odd_part(
     s = np.asarray(s, dtype=np.float64)
     if s.ndim != 1 or s.size < terms or not np.all(np.isfinite(s)) or np.any(s <= 0):
         raise ValueError(f"s must be >= {terms} finite positive values, got {s!r}")
-    model = _model(L, model, options)
+    model = _model(L, model, options, tol)
     start = time.perf_counter()
     values = [even_part(s_k, L, 1.0, model=model, tol=tol).value for s_k in s]
     return OddFit.fit(model.L, s, values, terms, seconds=time.perf_counter() - start)

@@ -23,7 +23,15 @@ from skfem.helpers import dot, grad
 
 from . import _mesh
 from ._anderson import Anderson
-from ._checks import ConvergenceError, check_eps, check_positive, check_separation, finite
+from ._checks import (
+    ConvergenceError,
+    check_eps,
+    check_iteration,
+    check_positive,
+    check_resolution,
+    check_separation,
+    finite,
+)
 from .fluid import Stokes
 from .shape import surface_shape
 from .solid import Solid
@@ -103,7 +111,7 @@ class PairModel:
         self, L: float | None, *, resolution: float = 0.1, r_out: float | None = None, growth: float = 1.1
     ):
         self.L = check_separation(L)
-        resolution = check_positive("resolution", resolution)
+        resolution = check_resolution(resolution)
         r_out = default_r_out(self.L) if r_out is None else check_positive("r_out", r_out)
         growth = finite("growth", growth)
         if not 1.0 < growth < 2.0:
@@ -159,6 +167,7 @@ class PairModel:
         iteration contracts like ~2.3 eps |f| per step (Anderson: ~8 iterations at eps f = 0.1, ~20 at 0.2);
         beyond eps |f| ~ 0.3 it slows and may not converge."""
         eps, f = check_eps(eps), finite("f", f)
+        tol, max_iterations = check_iteration(tol, max_iterations)
         start = time.perf_counter()
         f_B = -f
         forces = 6.0 * np.pi * (np.array([f_B]) if self.L is None else np.array([f, f_B]))
@@ -221,6 +230,7 @@ def solve_pair(
     if L is None:
         raise ValueError("solve_pair needs a separation L > 2; use solve_single for B alone")
     eps, f = check_eps(eps), finite("f", f)  # before meshing
+    check_iteration(tol, max_iterations)
     model = PairModel(L, resolution=resolution, r_out=r_out, growth=growth)
     return model.solve(eps, f, tol=tol, max_iterations=max_iterations)
 
@@ -238,5 +248,6 @@ def solve_single(
     """B alone under the force ``f_B`` (``U_A``, ``U_mid`` are ``None``; ``U_B`` its velocity). The outer
     circle slows a translating body by ``9/(4 r_out)`` relative: compare differences on one mesh."""
     eps, f_B = check_eps(eps), finite("f_B", f_B)  # before meshing
+    check_iteration(tol, max_iterations)
     model = PairModel(None, resolution=resolution, r_out=r_out, growth=growth)
     return model.solve(eps, -f_B, tol=tol, max_iterations=max_iterations)
