@@ -111,6 +111,7 @@ nav:
       - Fields, sphere and Faxén laws: api/fields.md
       - Couplings: api/couplings.md
       - Dynamics: api/dynamics.md
+      - Relaxation: api/relaxation.md
       - Cycle means: api/cycle.md
       - Sweeps: api/sweep.md
       - Design: api/design.md

@@ -12,7 +12,8 @@ Run ``python benchmarks/scenes.py`` (``--quick``: fewer sizes and repeats). Prin
    implementation of the same model (Rotne-Prager pair mobility ``3/(2d) - 1/d^3``, the tensions by
    ``numpy.linalg.solve``, ``solve_ivp(DOP853)`` at the same tolerance) and against the same integration
    with a peer code's mobilities, pystokes' ``unbounded.Rbm.mobilityTT`` (Rotne-Prager; installed by
-   ``pip install "elastoswim[peer]"``, skipped without it): the values and the time of each, side by side.
+   ``pip install "elastoswim[peer]"``, skipped without it; its OpenMP pinned to one thread, as JAX's
+   CPU work here is single-threaded): the values and the time of each, side by side.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ import statistics
 import time
 
 os.environ.setdefault("JAX_ENABLE_X64", "1")
+# pystokes' OpenMP pool at its default size oversubscribes a busy machine (one cycle 570x slower measured
+# on 2 loaded cores), which inflates the speed-up printed against it: one thread, set before it loads.
+os.environ["OMP_NUM_THREADS"] = "1"
 
 import jax
 

@@ -8,10 +8,14 @@ output. The command starts its process in float64 (``JAX_ENABLE_X64=1``); it nev
 from __future__ import annotations
 
 import argparse
+import contextlib
+import importlib.util
+import io
 import json
-import subprocess
+import os
 import sys
 import time
+import traceback
 import warnings
 from pathlib import Path
 
@@ -277,8 +281,6 @@ def _optimise(args) -> int:
 
 
 def _reproduce(args) -> int:
-    import importlib.util
-
     from ._progress import Progress
     from .figures import FIGURES
     from .report import write_report
@@ -289,6 +291,11 @@ def _reproduce(args) -> int:
             file=sys.stderr,
         )
         return 2
+    import matplotlib
+
+    matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
+    import matplotlib.pyplot as plt
+
     out = args.out
     if out.exists() and not out.is_dir():
         print(f"elastoswim reproduce: error: --out {out} exists and is not a folder", file=sys.stderr)
@@ -299,20 +306,32 @@ def _reproduce(args) -> int:
         print(f"elastoswim reproduce: error: cannot create --out {out}: {error.strerror}", file=sys.stderr)
         return 2
     timings = {}
+    os.environ.setdefault("MPLBACKEND", "Agg")  # before matplotlib loads: no display needed
     with Progress(len(FIGURES), label="reproduce", unit="figures") as bar:
         for i, name in enumerate(FIGURES, 1):
             print(f"[{i}/{len(FIGURES)}] {name} ...", flush=True)
-            command = [sys.executable, "-m", f"elastoswim.figures.{name}", "--out", str(out)]
             begin = time.perf_counter()
-            result = subprocess.run(
-                command + (["--quick"] if args.quick else []), capture_output=True, text=True
-            )
-            timings[name] = time.perf_counter() - begin
-            if result.returncode or not (out / f"{name}.png").exists():
+            # In this process, one figure after another: the start-up and the compiled programs they share
+            # are paid once (11 processes spent ~40 s starting alone). The figures' own warnings are theirs.
+            try:
+                with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
+                    warnings.simplefilter("ignore")
+                    importlib.import_module(f"elastoswim.figures.{name}").main(
+                        ["--out", str(out), *(["--quick"] if args.quick else [])]
+                    )
+            except Exception:
                 bar.close()
                 print(
-                    f"elastoswim reproduce: figure {name!r} failed:\n{result.stderr[-2000:]}", file=sys.stderr
+                    f"elastoswim reproduce: figure {name!r} failed:\n{traceback.format_exc()[-2000:]}",
+                    file=sys.stderr,
                 )
+                return 1
+            finally:
+                plt.close("all")
+            timings[name] = time.perf_counter() - begin
+            if not (out / f"{name}.png").exists():
+                bar.close()
+                print(f"elastoswim reproduce: figure {name!r} wrote no {name}.png", file=sys.stderr)
                 return 1
             bar.update(i)
     sources = {name: Path(importlib.util.find_spec(f"elastoswim.figures.{name}").origin) for name in FIGURES}

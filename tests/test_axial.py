@@ -31,7 +31,7 @@ def test_axial_faxen_equals_autodiff(variant, n, side, rng):
 
 def test_far_field_keeps_the_slowest_power():
     """A in B's field: the Stokeslet -3/(2L) (f_B = -f) and the O(eps^3) stresslet (8331/8512)/L^2."""
-    table_a, table_b = velocity_monomials(SwimmerConfig(far_field=True))
+    table_a, table_b = velocity_monomials(SwimmerConfig(far_field=True, variant="paper"))
     assert table_a[(0, 1, -1)] == -Fraction(3, 2) and table_b[(0, 1, -1)] == Fraction(3, 2)
     assert table_a[(3, 4, -2)] == 2 * es.constants.STRESSLET3_PAPER  # v_z = -v_r at C = -1
     assert {m for (n, k, m) in table_a if (n, k) == (3, 4)} == {-2}
@@ -46,7 +46,9 @@ def test_sphere_velocities_match_the_paper_recipe(rng):
         v_a = lambda x: es.fluid_velocity(x - x_a, f_a, eps, order=0)  # noqa: E731
         u_a = f_a + es.faxen_rigid(v_b, x_a)[2]
         u_b = es.sphere_velocity(f_b, eps) + es.faxen_paper_elastic(v_a, x_b, f_b, eps)[2]
-        got = sphere_velocities(jnp.asarray(f), jnp.asarray(L), jnp.asarray(eps), SwimmerConfig())
+        got = sphere_velocities(
+            jnp.asarray(f), jnp.asarray(L), jnp.asarray(eps), SwimmerConfig(variant="paper")
+        )
         np.testing.assert_allclose(got, (u_a, u_b), rtol=1e-12, atol=1e-15)
 
 

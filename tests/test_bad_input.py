@@ -57,7 +57,7 @@ def test_closed_form_honours_length_actuation(variant):
 
 @pytest.mark.parametrize("order", [0, 1])
 def test_closed_form_at_low_order_is_a_float_and_differentiable(order):
-    config = es.SwimmerConfig(order=order)
+    config = es.SwimmerConfig(variant="paper", order=order)  # the paper's swims from O(eps^2) on
     value = es.mean_velocity(P, "closed", config)
     assert value.dtype == jnp.float64 and float(value) == 0.0
     grad = jax.grad(

@@ -160,8 +160,9 @@ def test_outside_the_calibrated_range_it_warns():
     reach = calibrated.reach_at(20.0)
     with pytest.warns(es.ModelWarning, match="calibrated"):
         es.mean_velocity(params(1.2 * reach, 20.0), "quadrature", CALIBRATED)
-    with warnings.catch_warnings():  # inside the range: no warning but the drift of force actuation
-        warnings.simplefilter("error", es.ModelWarning)
+    with warnings.catch_warnings():  # inside the range: no range warning (nu = 100, a tiny stroke, is far
+        warnings.simplefilter("error", es.ModelWarning)  # beyond the quasi-static solid: its own warning)
+        warnings.simplefilter("ignore", es.FrequencyWarning)
         es.mean_velocity(params(reach, 20.0), "quadrature", CALIBRATED.replace(actuation="length"))
         es.mean_velocity(
             params(0.5 * calibrated.reach_at(L_MIN), L_MIN),

@@ -84,8 +84,8 @@ def test_tighter_tolerances_never_choose_cheaper_methods():
 def test_paper_variant_needs_order_three_and_consistent_order_one():
     """The paper's sinusoid swimmer moves only at O(eps^3); the consistent one already at O(eps)."""
     p = es.SwimmerParams(0.05, 40.0, es.Sinusoid(10.0))
-    assert choose_method(p, 0.1).config.order == 3
-    assert choose_method(p, 0.1, es.SwimmerConfig(variant="consistent")).config.order == 1
+    assert choose_method(p, 0.1, es.SwimmerConfig(variant="paper")).config.order == 3
+    assert choose_method(p, 0.1).config.order == 1  # the default variant, "consistent"
 
 
 def test_unreachable_tolerance_warns_and_bad_tol_raises():
@@ -93,7 +93,7 @@ def test_unreachable_tolerance_warns_and_bad_tol_raises():
     with pytest.warns(UserWarning, match="no candidate meets tol"):
         choice = choose_method(p, 1e-30)
     assert choice.method == "ode"
-    with pytest.raises(ValueError, match="tol must be > 0"):
+    with pytest.raises(ValueError, match="tol must be a number > 0"):
         choose_method(p, 0.0)
 
 

@@ -10,21 +10,7 @@ import pytest
 
 
 def test_ubar_json_and_gradients(cli):
-    result = cli(
-        "ubar",
-        "--eps",
-        "0.1",
-        "--L",
-        "10",
-        "--nu",
-        "10",
-        "--method",
-        "closed",
-        "--variant",
-        "paper",
-        "--grad",
-        "--json",
-    )
+    result = cli(*"ubar --eps 0.1 --L 10 --nu 10 --method closed --variant paper --grad --json".split())
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     np.testing.assert_allclose(data["ubar"], 24993 / 136192 * 1e-3 / 100, rtol=1e-12)

@@ -131,7 +131,9 @@ def test_length_actuation_force_holds_the_prescribed_stroke(variant):
 
     config = C(variant=variant, actuation="length", sliding=False)
     for eps, L, profile in [(0.1, 10.0, 0.7), (0.3, 4.0, -0.9), (0.0, 6.0, 0.5)]:
-        f = internal_force(jnp.asarray(profile), jnp.asarray(L), jnp.asarray(eps), config)
+        f = internal_force(
+            jnp.asarray(profile), jnp.asarray(L), jnp.asarray(eps), jnp.asarray(profile), config
+        )
         u_a, u_b = sphere_velocities(f, L, eps, config)
         np.testing.assert_allclose(float(u_b - u_a), -2 * profile, rtol=1e-13)
         if eps == 0.0:

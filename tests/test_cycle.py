@@ -1,5 +1,7 @@
 """Cycle-mean velocity: closed form, quadrature and ODE agree where they must, at the fitted rates."""
 
+from functools import partial
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -8,7 +10,9 @@ import pytest
 import elastoswim as es
 from elastoswim.constants import PAPER, STRESSLET3_PAPER
 
-C = es.SwimmerConfig
+C = partial(
+    es.SwimmerConfig, variant="paper"
+)  # this module checks the paper's model unless it says otherwise
 
 
 def params(eps=0.1, L=10.0, nu=10.0, forcing=None):
@@ -26,7 +30,11 @@ def slope(x, y):
 def test_closed_form_is_the_papers_number():
     for eps, L in [(0.1, 10.0), (0.05, 25.0)]:
         expected = float(PAPER.mean_velocity) * eps**3 / L**2
-        np.testing.assert_allclose(es.mean_velocity(params(eps, L), "closed"), expected, rtol=1e-14)
+        np.testing.assert_allclose(
+            es.mean_velocity(params(eps, L), "closed", config=es.SwimmerConfig(variant="paper")),
+            expected,
+            rtol=1e-14,
+        )
 
 
 def test_closed_form_general_forcing(rng):
@@ -45,14 +53,16 @@ def test_closed_form_general_forcing(rng):
     ) * eps**3 / L**2
     assert abs(np.mean(f**3)) > 1e-3  # a forcing that exercises the <f^3> term
     np.testing.assert_allclose(
-        es.mean_velocity(params(eps, L, forcing=forcing), "closed"), expected, rtol=1e-12
+        es.mean_velocity(params(eps, L, forcing=forcing), "closed", config=es.SwimmerConfig(variant="paper")),
+        expected,
+        rtol=1e-12,
     )
 
 
 @pytest.mark.parametrize("kind", ["sinusoid", "fourier"])
 def test_closed_form_equals_far_field_quadrature(kind, rng):
     p = params(forcing=random_fourier(rng) if kind == "fourier" else None)
-    closed = es.mean_velocity(p, "closed")
+    closed = es.mean_velocity(p, "closed", config=es.SwimmerConfig(variant="paper"))
     quadrature = es.mean_velocity(p, "quadrature", C(far_field=True))
     # The same far-field model, by moments and by the trapezoidal rule (exact for trigonometric
     # polynomials). Terms odd in f of size 3/(2L) average to zero only to round-off, ~1e-17 absolute.
@@ -62,7 +72,11 @@ def test_closed_form_equals_far_field_quadrature(kind, rng):
 def test_full_quadrature_approaches_closed_form_as_inverse_L_squared():
     Ls = np.array([10.0, 20.0, 40.0, 80.0])
     rel = [
-        float(es.mean_velocity(params(L=L), "quadrature") / es.mean_velocity(params(L=L), "closed")) - 1
+        float(
+            es.mean_velocity(params(L=L), "quadrature", config=es.SwimmerConfig(variant="paper"))
+            / es.mean_velocity(params(L=L), "closed", config=es.SwimmerConfig(variant="paper"))
+        )
+        - 1
         for L in Ls
     ]
     # docs/physics.md section 2.2: the full fields carry relative corrections O(1/L^2).
@@ -72,7 +86,11 @@ def test_full_quadrature_approaches_closed_form_as_inverse_L_squared():
 def test_ode_approaches_quadrature_as_the_stroke_shrinks():
     nus = np.array([20.0, 40.0, 80.0, 160.0])
     rel = [
-        float(es.mean_velocity(params(nu=nu), "ode") / es.mean_velocity(params(nu=nu), "quadrature")) - 1
+        float(
+            es.mean_velocity(params(nu=nu), "ode", config=es.SwimmerConfig(variant="paper"))
+            / es.mean_velocity(params(nu=nu), "quadrature", config=es.SwimmerConfig(variant="paper"))
+        )
+        - 1
         for nu in nus
     ]
     stroke = 2 / nus / 10.0
@@ -138,7 +156,7 @@ def test_mirror_image_swims_the_other_way(method):
     """Mirroring z -> -z maps A behind B with forcing f to A ahead of B with forcing -f."""
     p = params()
     mirrored = params(forcing=es.Sinusoid(nu=10.0, amplitude=-1.0))
-    u = es.mean_velocity(p, method)
+    u = es.mean_velocity(p, method, config=es.SwimmerConfig(variant="paper"))
     u_mirror = es.mean_velocity(mirrored, method, C(orientation=-1))
     assert float(u) > 0  # towards the elastic sphere B, at +z
     np.testing.assert_allclose(u_mirror, -u, rtol=1e-9)
@@ -154,8 +172,8 @@ def test_paper_mean_velocity_is_even_in_f(method, rng):
     # atol: Ubar ~ 3e-7 is what is left of the two spheres' O(0.1) velocities, so its round-off is
     # absolute, ~1e-17 (choose.ROUNDOFF per max|f|), not relative
     np.testing.assert_allclose(
-        es.mean_velocity(params(forcing=flipped), method),
-        es.mean_velocity(params(forcing=forcing), method),
+        es.mean_velocity(params(forcing=flipped), method, config=es.SwimmerConfig(variant="paper")),
+        es.mean_velocity(params(forcing=forcing), method, config=es.SwimmerConfig(variant="paper")),
         rtol=1e-12,
         atol=es.choose.ROUNDOFF * forcing.peak(),
     )
@@ -168,30 +186,32 @@ def test_odd_part_in_f_is_the_self_drift(rng):
     f3 = float(es.cycle.forcing_moments(params(forcing=forcing), C())[3])
     expected = 2 * (31 / 760) * 0.01 * f3 * (1 + 5 / 10.0**3)
     for method, rtol in (("closed", 1e-10), ("quadrature", 1e-3)):  # full fields: + O(1/L^5) terms
-        odd = es.mean_velocity(params(forcing=forcing), method) - es.mean_velocity(
-            params(forcing=flipped), method
-        )
+        odd = es.mean_velocity(
+            params(forcing=forcing), method, config=es.SwimmerConfig(variant="paper")
+        ) - es.mean_velocity(params(forcing=flipped), method, config=es.SwimmerConfig(variant="paper"))
         np.testing.assert_allclose(odd, expected, rtol=rtol)
 
 
 def test_paper_ode_mean_velocity_even_in_f_at_small_stroke():
-    u = es.mean_velocity(params(nu=200.0), "ode")
-    u_flipped = es.mean_velocity(params(forcing=es.Sinusoid(200.0, -1.0)), "ode")
+    u = es.mean_velocity(params(nu=200.0), "ode", config=es.SwimmerConfig(variant="paper"))
+    u_flipped = es.mean_velocity(
+        params(forcing=es.Sinusoid(200.0, -1.0)), "ode", config=es.SwimmerConfig(variant="paper")
+    )
     # f -> -f starts the stroke outwards instead of inwards: they differ at O(stroke / L) = 1e-3.
     np.testing.assert_allclose(u_flipped, u, rtol=4e-3)
 
 
 def test_closed_form_sensitivities_exact():
     p = params()
-    u, grad = es.mean_velocity_grad(p, "closed", mode="reverse")
+    u, grad = es.mean_velocity_grad(p, "closed", mode="reverse", config=es.SwimmerConfig(variant="paper"))
     np.testing.assert_allclose(grad.eps, 3 * u / p.eps, rtol=1e-13)
     np.testing.assert_allclose(grad.L, -2 * u / p.L, rtol=1e-13)
 
 
 def test_ode_gradients_match_finite_differences_and_modes_agree():
     p = params()
-    _, forward = es.mean_velocity_grad(p, "ode", mode="forward")
-    _, reverse = es.mean_velocity_grad(p, "ode", mode="reverse")
+    _, forward = es.mean_velocity_grad(p, "ode", mode="forward", config=es.SwimmerConfig(variant="paper"))
+    _, reverse = es.mean_velocity_grad(p, "ode", mode="reverse", config=es.SwimmerConfig(variant="paper"))
     for name in ("eps", "L"):
         np.testing.assert_allclose(getattr(forward, name), getattr(reverse, name), rtol=1e-9)
     for name, h in (("eps", 1e-4), ("L", 1e-3)):
@@ -209,13 +229,15 @@ def test_ode_gradients_match_finite_differences_and_modes_agree():
 def test_gradient_with_respect_to_fourier_coefficients(rng):
     forcing = random_fourier(rng, nu=10.0, harmonics=3, scale=0.3)
     p = params(forcing=forcing)
-    _, grad = es.mean_velocity_grad(p, "quadrature", mode="reverse")
+    _, grad = es.mean_velocity_grad(p, "quadrature", mode="reverse", config=es.SwimmerConfig(variant="paper"))
     h = 1e-5
     for k in range(3):
 
         def at(delta):
             f = es.Fourier(forcing.nu, forcing.cos, forcing.sin.at[k].add(delta))
-            return float(es.mean_velocity(params(forcing=f), "quadrature"))
+            return float(
+                es.mean_velocity(params(forcing=f), "quadrature", config=es.SwimmerConfig(variant="paper"))
+            )
 
         np.testing.assert_allclose(grad.forcing.sin[k], (at(h) - at(-h)) / (2 * h), rtol=1e-6)
 
@@ -224,20 +246,25 @@ def test_gradient_with_respect_to_fourier_coefficients(rng):
 def test_vmap_equals_loop(method):
     eps = jnp.array([0.05, 0.1, 0.15])
     Ls = jnp.array([8.0, 10.0, 14.0])
-    batched = jax.vmap(lambda e, L: es.mean_velocity(es.SwimmerParams(e, L, es.Sinusoid(10.0)), method))(
-        eps, Ls
-    )
-    loop = [es.mean_velocity(params(float(e), float(L)), method) for e, L in zip(eps, Ls, strict=True)]
+    batched = jax.vmap(
+        lambda e, L: es.mean_velocity(
+            es.SwimmerParams(e, L, es.Sinusoid(10.0)), method, config=es.SwimmerConfig(variant="paper")
+        )
+    )(eps, Ls)
+    loop = [
+        es.mean_velocity(params(float(e), float(L)), method, config=es.SwimmerConfig(variant="paper"))
+        for e, L in zip(eps, Ls, strict=True)
+    ]
     np.testing.assert_allclose(batched, loop, rtol=1e-10)
 
 
 def test_new_values_do_not_recompile():
     from elastoswim.cycle import _rates_jit
 
-    es.mean_velocity(params(0.1, 10.0), "ode")
+    es.mean_velocity(params(0.1, 10.0), "ode", config=es.SwimmerConfig(variant="paper"))
     before = _rates_jit._cached._cache_size()  # equinox's jit wraps one jax.jit: its cache counts compiles
-    es.mean_velocity(params(0.12, 11.0, 12.0), "ode")
-    es.mean_velocity(params(0.07, 9.0, 8.0), "ode")
+    es.mean_velocity(params(0.12, 11.0, 12.0), "ode", config=es.SwimmerConfig(variant="paper"))
+    es.mean_velocity(params(0.07, 9.0, 8.0), "ode", config=es.SwimmerConfig(variant="paper"))
     assert _rates_jit._cached._cache_size() == before
     es.mean_velocity(
         params(0.07, 9.0, 8.0), "quadrature", C(quadrature_points=37)
@@ -264,24 +291,30 @@ def test_stroke_quadrature_error_is_second_order_in_the_stroke():
         p = params(eps=0.02, L=10.0, nu=nu)
         ode = float(es.mean_velocity(p, "ode", reference))
         for m in errors:
-            errors[m].append(abs(float(es.mean_velocity(p, m)) / ode - 1))
+            errors[m].append(
+                abs(float(es.mean_velocity(p, m, config=es.SwimmerConfig(variant="paper"))) / ode - 1)
+            )
     slopes = {m: np.polyfit(np.log(1 / nus), np.log(e), 1)[0] for m, e in errors.items()}
     assert abs(slopes["quadrature"] - 1) < 0.1 and abs(slopes["stroke"] - 2) < 0.25, slopes
 
 
 def test_gradient_restricted_to_named_leaves():
     p = params()
-    _, full = es.mean_velocity_grad(p, "ode", mode="forward")
+    _, full = es.mean_velocity_grad(p, "ode", mode="forward", config=es.SwimmerConfig(variant="paper"))
     for mode in ("forward", "reverse"):
-        value, grad = es.mean_velocity_grad(p, "ode", mode=mode, wrt=("eps", "L"))
+        value, grad = es.mean_velocity_grad(
+            p, "ode", mode=mode, wrt=("eps", "L"), config=es.SwimmerConfig(variant="paper")
+        )
         assert sorted(grad) == ["L", "eps"]
         # (forward mode solves a wider state: another program, whose rounding moves the steps at ~1e-11)
-        np.testing.assert_allclose(value, es.mean_velocity(p, "ode"), rtol=1e-9)
+        np.testing.assert_allclose(
+            value, es.mean_velocity(p, "ode", config=es.SwimmerConfig(variant="paper")), rtol=1e-9
+        )
         np.testing.assert_allclose([grad["eps"], grad["L"]], [full.eps, full.L], rtol=1e-9)
-    _, nu = es.mean_velocity_grad(p, "closed", wrt="forcing.nu")
+    _, nu = es.mean_velocity_grad(p, "closed", wrt="forcing.nu", config=es.SwimmerConfig(variant="paper"))
     assert float(nu["forcing.nu"]) == 0.0  # the closed form depends on <f^k> only
     with pytest.raises(ValueError, match="'mass' is not an array leaf"):
-        es.mean_velocity_grad(p, "ode", wrt=("mass",))
+        es.mean_velocity_grad(p, "ode", wrt=("mass",), config=es.SwimmerConfig(variant="paper"))
 
 
 @pytest.mark.parametrize(

@@ -60,3 +60,14 @@ def test_mobility_of_a_p2_shape_from_the_spheroid_and_the_strained_stresslet():
 @pytest.mark.slow  # minutes of sympy: make derive, or make test-all
 def test_swimming_coefficients_beyond_the_first_reflection_are_regenerated():
     assert load("strain_coupling").compare() == []
+
+
+def test_relaxation_times_are_regenerated():
+    """``derivation/dynamic_response.py`` derives the shape modes' relaxation (every field checked against
+    its equations there) and the stored constants are its values."""
+    from elastoswim import constants
+
+    module = load("dynamic_response")
+    assert module.main() == 0
+    expected = dict(zip(("sliding", "p2"), list(module.EXPECTED.values())[:2], strict=True))
+    assert expected == {"sliding": constants.RELAXATION_SLIDING, "p2": constants.RELAXATION_P2}

@@ -97,4 +97,4 @@ def test_two_processes_equal_one_process_over_two_devices(tmp_path):
         result["first"]["error"] == "sweep: a check inside fn failed in process 1: its reason is raised there"
     )
     assert result["second"]["error"] == result["single"]["error"]
-    assert result["single"]["error"].startswith("L must be finite and > 2")
+    assert result["single"]["error"].startswith("L must be > 2")

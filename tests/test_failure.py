@@ -8,7 +8,7 @@ import pytest
 
 import elastoswim as es
 
-LENGTH = es.SwimmerConfig(actuation="length")
+LENGTH = es.SwimmerConfig(actuation="length", variant="paper")
 EXACT = LENGTH.replace(quadrature_points=256)  # "stroke" is the length-actuated model's exact cycle mean
 
 
@@ -34,20 +34,24 @@ def test_ode_error_does_not_grow_over_many_cycles():
 def test_exhausted_step_budget_raises():
     p = es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))
     with pytest.raises(es.ModelError, match="step budget, max_steps=200"):
-        es.mean_velocity(p, "ode", es.SwimmerConfig(cycles=64, max_steps=200))
+        es.mean_velocity(p, "ode", es.SwimmerConfig(cycles=64, max_steps=200, variant="paper"))
 
 
 def test_constant_steps_converge_at_their_order():
     """Force actuation (L(t) feeds back); under length actuation the midpoint's rate is a function of t
     alone and Heun is the trapezoidal rule of a periodic function: spectral, not second order."""
     p = es.SwimmerParams(0.1, 6.0, es.Sinusoid(2.0))
-    reference = float(es.mean_velocity(p, "ode", es.SwimmerConfig(solver="dopri8", rtol=1e-13, atol=1e-16)))
+    reference = float(
+        es.mean_velocity(p, "ode", es.SwimmerConfig(solver="dopri8", rtol=1e-13, atol=1e-16, variant="paper"))
+    )
     steps = np.array([64, 128, 256])
     errors = [
         abs(
             float(
                 es.mean_velocity(
-                    p, "ode", es.SwimmerConfig(solver="heun", step="constant", steps_per_cycle=int(n))
+                    p,
+                    "ode",
+                    es.SwimmerConfig(solver="heun", step="constant", steps_per_cycle=int(n), variant="paper"),
                 )
             )
             / reference
@@ -79,7 +83,9 @@ def test_the_expansion_warns_long_before_bs_mobility_changes_sign(variant):
 
 def test_far_field_model_warns_where_the_first_reflection_is_off():
     with pytest.warns(es.FirstReflectionWarning, match="exact two-sphere value"):
-        es.mean_velocity(es.SwimmerParams(0.1, 3.5, es.Sinusoid(20.0)), "closed")
+        es.mean_velocity(
+            es.SwimmerParams(0.1, 3.5, es.Sinusoid(20.0)), "closed", config=es.SwimmerConfig(variant="paper")
+        )
 
 
 @pytest.mark.parametrize(
@@ -120,4 +126,4 @@ def test_constant_steps_stop_at_contact():
     """A stroke into contact raises under constant steps as under adaptive ones (checked every step)."""
     p = es.SwimmerParams(0.1, 2.5, es.Sinusoid(1.0))
     with pytest.raises(es.ModelError, match="contact"):
-        es.mean_velocity(p, "ode", es.SwimmerConfig(step="constant", steps_per_cycle=32))
+        es.mean_velocity(p, "ode", es.SwimmerConfig(step="constant", steps_per_cycle=32, variant="paper"))

@@ -238,6 +238,64 @@ def test_methods_agree_within_their_model_errors(eps, L, nu, config):
     assert abs(quadrature - ode) <= (3 * d + sliding) * abs(ode) + 1e-15
 
 
+@given(
+    st.floats(1.5, 3.0),
+    st.floats(0.0, 1.0),
+    st.floats(0.3, 5.0),
+    st.floats(-0.3, 0.3),
+    st.sampled_from(FAST),
+    st.sampled_from(["paper", "consistent"]),
+)
+def test_contact_between_samples_is_never_missed(closest, offset, nu, second, method, variant):
+    """A length stroke whose closest approach lies anywhere between the quadrature's samples, with a second
+    harmonic to move it off the symmetric points: the closest approach found is the stroke's own (within
+    a dense grid's resolution), and the fast methods refuse exactly the strokes that reach contact."""
+    from elastoswim.forcing import closest_approach
+
+    L, points = 10.0, 64
+    phi = offset * 2 * np.pi / points
+    a = (L - closest) * nu / (2 * (np.cos(phi) + 1))
+    forcing = es.Fourier(nu, jnp.array([a * np.sin(phi), 0.0]), jnp.array([a * np.cos(phi), second]))
+    dense = jnp.linspace(0.0, float(forcing.period), 20001)
+    dense_min = float(jnp.min(L - 2 * forcing.integral(dense)))
+    found = float(closest_approach(forcing, L, 1.0, points))
+    assert dense_min - 1e-6 <= found <= dense_min + 1e-12
+    config = es.SwimmerConfig(variant=variant, actuation="length")
+    value = finite_or_refused(lambda: es.mean_velocity(es.SwimmerParams(0.05, L, forcing), method, config))
+    assert (value is None) == (found <= 2.0 + 1e-9)
+
+
+@given(st.floats(1.0, 6.0), st.floats(5.0, 50.0), st.sampled_from(["paper", "consistent"]))
+def test_huge_separations_are_resolved_or_warned(log_L, nu, variant):
+    """Up to L = 1e6 the default adaptive ODE either agrees with "stroke" (the ODE's own model under length
+    actuation, with no time steps) to 1e-3, or warns that its absolute tolerance cannot resolve Ubar."""
+    p = es.SwimmerParams(0.1, 10.0**log_L, es.Sinusoid(nu))
+    config = es.SwimmerConfig(variant=variant, actuation="length")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ode = float(es.mean_velocity(p, "ode", config))
+    exact = float(es.mean_velocity(p, "stroke", config))
+    warned = any(issubclass(w.category, es.ResolutionWarning) for w in caught)
+    assert warned or abs(ode - exact) <= 1e-3 * abs(exact), (ode, exact)
+
+
+@given(st.floats(2.6, 12.0), st.floats(0.4, 20.0), st.sampled_from(["paper", "consistent"]))
+def test_first_reflection_warning_is_judged_over_the_stroke(L, nu, variant):
+    """Under length actuation the spheres come to ``L - 4/nu``: the warning fires exactly when that closest
+    approach (not the rest separation) is below the first reflection's 1 % limit."""
+    from elastoswim.rigid_pair import REFLECTION_LIMIT
+
+    closest = L - 4 / nu
+    assume(closest > 2.05 and abs(closest - REFLECTION_LIMIT) > 1e-6)
+    p = es.SwimmerParams(0.05, L, es.Sinusoid(nu))
+    config = es.SwimmerConfig(variant=variant, actuation="length")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        es.mean_velocity(p, "closed", config)
+    warned = any(issubclass(w.category, es.FirstReflectionWarning) for w in caught)
+    assert warned == (closest < REFLECTION_LIMIT), (L, nu, closest)
+
+
 def test_the_fuzz_profiles_are_registered():
     assert settings.get_profile("ci").max_examples < settings.get_profile("fuzz").max_examples
     assert math.isfinite(settings.get_profile("fuzz").max_examples)

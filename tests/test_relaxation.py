@@ -95,9 +95,11 @@ def test_quasi_static_limit_is_reached_at_second_order(actuation):
 
     def relative(eps):
         p = es.SwimmerParams(eps, L, es.Sinusoid(nu))
-        return float(es.mean_velocity(p, "quadrature", config)) / float(
-            es.mean_velocity(p, "quadrature", config.replace(dynamics="quasi-static"))
-        ) - 1
+        return (
+            float(es.mean_velocity(p, "quadrature", config))
+            / float(es.mean_velocity(p, "quadrature", config.replace(dynamics="quasi-static")))
+            - 1
+        )
 
     assert abs(relative(1e-9)) < 1e-12
     eps = np.array([0.008, 0.016, 0.032])

@@ -210,16 +210,16 @@ def test_shapes_and_dtype():
 @pytest.mark.parametrize("fn", PUBLIC)
 @pytest.mark.parametrize("L", [2.0, 1.5, -3.0, np.nan, np.inf])
 def test_bad_separations_raise(fn, L):
-    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
+    with pytest.raises(es.ModelError, match="L must be > 2"):
         fn(L)
 
 
 def test_errors_are_raised_under_jit_and_for_one_bad_element():
     fn = eqx.filter_jit(ts.approach_mobility)  # the caller's jit: equinox's reports the reason
     assert float(fn(3.0)) > 0
-    with pytest.raises(eqx.EquinoxRuntimeError, match="L must be finite and > 2"):
+    with pytest.raises(eqx.EquinoxRuntimeError, match="L must be > 2"):
         fn(1.999)
-    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
+    with pytest.raises(es.ModelError, match="L must be > 2"):
         ts.equal_velocity_drag(jnp.array([3.0, 2.0]))
 
 
@@ -257,12 +257,13 @@ def test_stored_reflection_limit_and_the_swimmers_warning():
     with pytest.warns(
         es.FirstReflectionWarning, match=r"first reflection's pair mobility is off .* by 2\.3 %"
     ):
-        es.mean_velocity(es.SwimmerParams(0.1, 4.0, es.Sinusoid(10.0)), "closed")
+        # a stroke of 4/nu = 4e-4: the closest approach is the rest separation
+        es.mean_velocity(es.SwimmerParams(0.1, 4.0, es.Sinusoid(1e4)), "closed")
     import warnings
 
     with warnings.catch_warnings():
         warnings.simplefilter("error", es.FirstReflectionWarning)
-        es.mean_velocity(es.SwimmerParams(0.1, 5.0, es.Sinusoid(10.0)), "closed")  # 0.84 %: no warning
+        es.mean_velocity(es.SwimmerParams(0.1, 5.0, es.Sinusoid(1e4)), "closed")  # 0.84 %: no warning
 
 
 def test_the_warning_works_next_to_contact():
@@ -271,6 +272,6 @@ def test_the_warning_works_next_to_contact():
     from elastoswim.rigid_pair import warn_first_reflection
 
     with pytest.warns(
-        es.FirstReflectionWarning, match=r"L = 2\.0005 < 4\.8: .* off the exact two-sphere value"
+        es.FirstReflectionWarning, match=r"L = 2\.0005 < 4\.8, where .* off the exact two-sphere value"
     ):
         warn_first_reflection(2.0005, "here")

@@ -120,7 +120,7 @@ def test_bad_grids_are_rejected(grid, message):
 
 
 def test_bad_values_inside_the_sweep_raise_with_their_reason():
-    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
+    with pytest.raises(es.ModelError, match="L must be > 2"):
         es.sweep(closed, BASE, {"L": [10.0, 1.5]})
     with pytest.raises(ValueError, match="chunk_size must be >= 1"):
         es.sweep(closed, BASE, {"L": [10.0]}, chunk_size=0)

@@ -79,7 +79,7 @@ def test_fourier_from_sinusoid_matches_sinusoid():
     "eps, L, nu, message",
     [
         (-0.1, 10.0, 10.0, "eps must be finite and >= 0"),
-        (0.1, 2.0, 10.0, "L must be finite and > 2"),
+        (0.1, 2.0, 10.0, "L must be > 2"),
         (0.1, 3.0, 1.0, "contact"),  # stroke 4/nu = 4 > L - 2
         (0.1, 10.0, -1.0, "nu must be finite and > 0"),
     ],

@@ -9,6 +9,7 @@ FIGURES = (
     "failure_map",
     "flow_field",
     "forcing_design",
+    "frequency",
     "full_order",
     "mean_velocity_scaling",
     "scenes",
