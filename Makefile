@@ -9,7 +9,7 @@ OUT ?= out
 
 MIN_VENV := .venv-min
 
-.PHONY: lint test test-all test-min fuzz reproduce reproduce-quick reference wheel-check derive docs constraints clean
+.PHONY: lint test docs-examples test-all test-min fuzz reproduce reproduce-quick reference wheel-check derive docs constraints clean
 
 # Installs pinned to the versions CI runs with (constraints/ci.txt; `make constraints` regenerates it).
 $(STAMP): pyproject.toml constraints/ci.txt
@@ -25,7 +25,11 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check .
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto --dist loadfile -m "not slow"
+	$(BIN)/python -m pytest -q -n auto --dist loadfile -m "not slow and not docs"
+
+# Every Python block of README.md and docs/ (its slow ones with make test-all), in subprocesses.
+docs-examples: $(STAMP)
+	$(BIN)/python -m pytest -q tests/test_docs_examples.py -m "docs and not slow"
 
 # Everything, the slow checks included (the finite-element reference's finer meshes, the long sympy
 # derivations, the slow documentation examples).
@@ -38,7 +42,7 @@ test-min:
 	$(PYTHON) -m venv $(MIN_VENV)
 	$(MIN_VENV)/bin/python -m pip install --quiet --upgrade pip
 	$(MIN_VENV)/bin/python -m pip install --quiet -c constraints/minimum.txt -e ".[test,reference]"
-	$(MIN_VENV)/bin/python -m pytest -q -n auto --dist loadfile -m "not slow"
+	$(MIN_VENV)/bin/python -m pytest -q -n auto --dist loadfile -m "not slow and not docs"
 
 # Record the versions of .venv as CI's constraints (after `make test` passed on them).
 constraints: $(STAMP)

@@ -163,9 +163,11 @@ def test_outside_the_calibrated_range_it_warns():
     with warnings.catch_warnings():  # inside the range: no range warning (nu = 100, a tiny stroke, is far
         warnings.simplefilter("error", es.ModelWarning)  # beyond the quasi-static solid: its own warning)
         warnings.simplefilter("ignore", es.FrequencyWarning)
-        es.mean_velocity(params(reach, 20.0), "quadrature", CALIBRATED.replace(actuation="length"))
+        # judged at the stroke's closest approach, just below L = 20: the reach of the table below it
+        inside = calibrated.reach_at(19.9)
+        es.mean_velocity(params(inside, 20.0), "quadrature", CALIBRATED.replace(actuation="length"))
         es.mean_velocity(
-            params(0.5 * calibrated.reach_at(L_MIN), L_MIN),
+            params(0.5 * calibrated.reach_at(L_MIN), L_MIN + 0.1),  # its stroke stays above L_MIN
             "quadrature",
             CALIBRATED.replace(actuation="length"),
         )

@@ -124,7 +124,8 @@ def test_model_errors_name_what_the_estimate_leaves_out():
     np.testing.assert_allclose(choice.model_errors["eps expansion"], 0.1**4, rtol=1e-12)
     with warnings.catch_warnings():
         warnings.simplefilter("error", es.ModelWarning)
-        far = choose_method(es.SwimmerParams(0.1, 40.0, es.Sinusoid(10.0)), 1e-3, config)
+        # far apart, and slow enough (nu eps = 0.02) for the quasi-static solid to be within tol too
+        far = choose_method(es.SwimmerParams(0.1, 40.0, es.Sinusoid(0.2, 0.05)), 1e-3, config)
     assert far.model_errors["first reflection"] < 1e-3
 
 

@@ -32,6 +32,9 @@ from pathlib import Path
 
 import pytest
 
+# Its own step of CI (`make docs-examples`): minutes of subprocesses that `make test` leaves to it.
+pytestmark = pytest.mark.docs
+
 ROOT = Path(__file__).resolve().parent.parent
 # One file's blocks together may run this long (seconds) before the file is stopped.
 FILE_TIMEOUT = 900

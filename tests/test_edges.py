@@ -104,7 +104,7 @@ def test_scene_default_is_the_cheapest_exact_method():
     )
 
 
-@pytest.mark.parametrize("variant", ["paper", "consistent"])
+@pytest.mark.parametrize("variant", ["paper", pytest.param("consistent", marks=pytest.mark.slow)])
 def test_huge_separation_warns_where_atol_cannot_resolve_ubar(variant):
     """The default adaptive ODE (atol 1e-12) lost Ubar at L = 1e4 (4 % low, paper) and had its sign wrong at
     L = 1e5, silently: it now warns there, and an absolute tolerance scaled to Ubar (with a high-order

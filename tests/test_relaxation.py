@@ -107,7 +107,7 @@ def test_quasi_static_limit_is_reached_at_second_order(actuation):
     assert 1.9 < slope < 2.1, slope
 
 
-@pytest.mark.parametrize("actuation", ["force", "length"])
+@pytest.mark.parametrize("actuation", [pytest.param("force", marks=pytest.mark.slow), "length"])
 def test_every_method_agrees_with_the_ode_at_finite_frequency(actuation):
     """Each method's relaxed Ubar over its quasi-static one is the ODE's (the methods' own stroke and far-field
     approximations cancel in the ratio), and under length actuation "stroke" is the ODE's model exactly."""

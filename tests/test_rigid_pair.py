@@ -210,16 +210,16 @@ def test_shapes_and_dtype():
 @pytest.mark.parametrize("fn", PUBLIC)
 @pytest.mark.parametrize("L", [2.0, 1.5, -3.0, np.nan, np.inf])
 def test_bad_separations_raise(fn, L):
-    with pytest.raises(es.ModelError, match="L must be > 2"):
+    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
         fn(L)
 
 
 def test_errors_are_raised_under_jit_and_for_one_bad_element():
     fn = eqx.filter_jit(ts.approach_mobility)  # the caller's jit: equinox's reports the reason
     assert float(fn(3.0)) > 0
-    with pytest.raises(eqx.EquinoxRuntimeError, match="L must be > 2"):
+    with pytest.raises(eqx.EquinoxRuntimeError, match="L must be finite and > 2"):
         fn(1.999)
-    with pytest.raises(es.ModelError, match="L must be > 2"):
+    with pytest.raises(es.ModelError, match="L must be finite and > 2"):
         ts.equal_velocity_drag(jnp.array([3.0, 2.0]))
 
 
