@@ -12,8 +12,8 @@ jax.config.update("jax_enable_x64", True)
 jax.config.update("jax_numpy_rank_promotion", "raise")
 
 # Property-based tests (tests/test_fuzz.py): a small reproducible profile inside `make test`, a large one
-# for `make fuzz` (HYPOTHESIS_PROFILE=fuzz: 1200 examples for each of its 11 properties, 300 for the Faxen
-# laws, which recompile per drawn shape: 12,300 in about 5 min on 2 cores).
+# for `make fuzz` (HYPOTHESIS_PROFILE=fuzz: 1200 examples for each of its 14 properties, 300 for the Faxen
+# laws, which recompile per drawn shape: 15,900 examples).
 _COMMON = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 settings.register_profile("ci", max_examples=25, derandomize=True, **_COMMON)
 settings.register_profile("fuzz", max_examples=1200, **_COMMON)

@@ -48,7 +48,8 @@ def test_the_filter_is_the_harmonic_response_of_each_harmonic():
     shift = jax.vmap(relaxed.rate_integral)(t)
     assert float(shift[0]) == 0.0
     fine = jnp.linspace(0.0, float(t[-1]), 4001)
-    trapezoid = np.trapezoid(np.asarray(jax.vmap(relaxed)(fine)[1]), np.asarray(fine))
+    rate = np.asarray(jax.vmap(relaxed)(fine)[1])
+    trapezoid = float(np.sum(rate[1:] + rate[:-1]) / 2 * (fine[1] - fine[0]))  # (np.trapezoid needs numpy 2)
     np.testing.assert_allclose(float(shift[-1]), trapezoid, atol=1e-6)
 
 
