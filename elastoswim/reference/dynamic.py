@@ -115,6 +115,18 @@ def _shared_surface(fluid, solid: Solid) -> tuple[np.ndarray, np.ndarray]:
     return surface_f, to_solid
 
 
+def _layout(meshes):
+    """``(solid, n_f, n_s, N_f, N, surface_f, to_solid)`` of the stacked vector (fluid velocity and pressure,
+    then solid displacement and pressure): B's solid, the P2 node counts, the fluid block's size, the
+    total, and B's shared surface nodes in both meshes."""
+    fluid, solid_mesh = meshes.fluid, meshes.solid
+    solid = Solid(solid_mesh)
+    n_f, n_s = fluid.doflocs.shape[1], solid_mesh.doflocs.shape[1]
+    N_f = 2 * n_f + fluid.nvertices
+    N = N_f + 2 * n_s + solid_mesh.nvertices
+    return (solid, n_f, n_s, N_f, N, *_shared_surface(fluid, solid))
+
+
 def check_load(load) -> str:
     if load not in LOADS:
         raise ValueError(f"load must be one of {LOADS}, got {load!r}")
@@ -233,13 +245,8 @@ class DynamicSphere:
         resolution, r_out, growth = _check_geometry(resolution, r_out, growth)
         self.meshes = _mesh.build(None, resolution, r_out, growth)
         fluid, solid_mesh = self.meshes.fluid, self.meshes.solid
-        self.solid = Solid(solid_mesh)
-        n_f, n_s = fluid.doflocs.shape[1], solid_mesh.doflocs.shape[1]
-        N_f = 2 * n_f + fluid.nvertices
-        N = N_f + 2 * n_s + solid_mesh.nvertices
+        self.solid, n_f, n_s, N_f, N, surface_f, to_solid = _layout(self.meshes)
         off = N_f  # solid dofs follow the fluid's in the stacked vector z
-
-        surface_f, to_solid = _shared_surface(fluid, self.solid)
 
         axis_f, outer = _mesh.boundary_nodes(fluid, "axis"), _mesh.boundary_nodes(fluid, "outer")
         pinned = 2 * n_f + fluid.facets[0, fluid.boundaries["outer"][0]]  # p = 0 at one outer vertex
@@ -526,12 +533,8 @@ class DynamicPair:
         self.L = L
         self.meshes = _mesh.build(L, resolution, r_out, growth)
         fluid, solid_mesh = self.meshes.fluid, self.meshes.solid
-        self.solid = Solid(solid_mesh)
-        n_f, n_s = fluid.doflocs.shape[1], solid_mesh.doflocs.shape[1]
-        N_f = 2 * n_f + fluid.nvertices
-        N = N_f + 2 * n_s + solid_mesh.nvertices
+        self.solid, n_f, n_s, N_f, N, surface_f, to_solid = _layout(self.meshes)
         off = N_f
-        surface_f, to_solid = _shared_surface(fluid, self.solid)
         surface_A = _mesh.boundary_nodes(fluid, "A")
         axis_f, outer = _mesh.boundary_nodes(fluid, "axis"), _mesh.boundary_nodes(fluid, "outer")
         pinned = 2 * n_f + fluid.facets[0, fluid.boundaries["outer"][0]]
