@@ -98,6 +98,7 @@ def quadrature_points(params: SwimmerParams, config: SwimmerConfig) -> int:
     return max(config.quadrature_points, params.forcing.quadrature_minimum(velocity_degree(config)))
 
 
+@eqx.filter_jit  # compiled: the eager warnings of every call take it (op by op it cost ~0.1 s a call)
 def stroke_closest_approach(params: SwimmerParams, config: SwimmerConfig):
     """The smallest separation over a period of the leading-order stroke ``L(t) = L - 2 s int_0^t f``
     (between the quadrature's points too: ``forcing.closest_approach``)."""

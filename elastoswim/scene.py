@@ -531,13 +531,17 @@ def _warn(params: SceneParams, scene: Scene, where: str) -> None:
     )
 
 
+# The eager warnings' closest approach, compiled (op by op it cost ~0.1 s a link).
+_closest_approach = eqx.filter_jit(closest_approach)
+
+
 def _closest_lengths(params: SceneParams, scene: Scene) -> np.ndarray:
     """(N - 1,) host values: each length link's closest approach over a period, the others' length at
     t = 0 (their motion is the ODE's, whose contact event guards it)."""
     points = scene.model.quadrature_points
     return np.array(
         [
-            float(closest_approach(drive, rest, 1.0, points)) if kind == "length" else float(rest)
+            float(_closest_approach(drive, rest, 1.0, points)) if kind == "length" else float(rest)
             for kind, drive, rest in zip(scene.links, params.drives, params.lengths, strict=True)
         ]
     )
