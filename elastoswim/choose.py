@@ -166,10 +166,9 @@ def choose_method(
                 else ""
             )
             if model_errors.get("quasi-static solid", 0) > tol and config.dynamics == "quasi-static":
-                variant = "consistent" if config.variant == "paper" else config.variant
-                relaxing = frequency_error(params, config.replace(variant=variant, dynamics="relaxing"))
+                relaxing = frequency_error(params, config, dynamics="relaxing")
                 advice += (
-                    f"; dynamics='relaxing'{' (variant consistent)' if variant != config.variant else ''} "
+                    f"; dynamics='relaxing'{' (variant consistent)' if config.variant == 'paper' else ''} "
                     f"leaves ~{relaxing:.1e} of the solid's time dependence"
                 )
             _warn_model_errors(estimate, model_errors, tol, advice)

@@ -262,17 +262,19 @@ def _relaxed_share(params, config):
     return f_phi / f2
 
 
-def frequency_error(params: SwimmerParams, config: SwimmerConfig) -> float:
+def frequency_error(params: SwimmerParams, config: SwimmerConfig, dynamics: str | None = None) -> float:
     """The estimated error, relative to Ubar, of the solid model's treatment of time (host value;
     docs/physics.md section 2.7). Quasi-static: ``1 - <f phi>/<f^2>``, the relaxation its O(eps) P2 shape
     misses (the consistent model's leading swimming; the paper's O(eps^3) mechanism is taken to relax
     alike). Relaxing: the share of the higher orders in eps, whose shapes stay quasi-static,
-    ``(eps max|f|)^2 (<f^2>/<f phi> - 1)``."""
+    ``(eps max|f|)^2 (<f^2>/<f phi> - 1)`` (none below order 2). ``dynamics``: that of ``config`` (None), or
+    the other one's estimate (variant "paper" then taken as "consistent")."""
+    dynamics = config.dynamics if dynamics is None else dynamics
     variant = "consistent" if config.variant == "paper" else config.variant
     share = float(_relaxed_share(params, config.replace(variant=variant, dynamics="relaxing")))
     if not share > 0:  # no O(eps) shape swimming to compare with (a zero force)
         return 0.0
-    if config.dynamics == "quasi-static":
+    if dynamics == "quasi-static":
         return 1 - share
     if config.order < 2:  # no higher-order shape in the model (what it leaves is the eps expansion's)
         return 0.0

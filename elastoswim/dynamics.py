@@ -122,13 +122,16 @@ def driving_force(t, params: SwimmerParams, config: SwimmerConfig, stroke: bool 
 
 def relaxed_drive(params: SwimmerParams, config: SwimmerConfig, stroke: bool = True) -> Relaxed | None:
     """A relaxing B's drive over one period (``relaxation.relax``) from the quasi-static driving force at
-    ``max(quadrature_points, 2K + 1)`` points (K the forcing's harmonics; exact for a band-limited force);
+    2K + 1 points for a profile of K harmonics under force actuation (exact), ``quadrature_points`` otherwise;
     ``None`` when B is quasi-static. Under length actuation the sampled force is the quasi-static internal
     force, so the relaxed shape is exact to O(eps) and the velocities to O(eps^2)."""
     if config.dynamics != "relaxing":
         return None
     forcing = params.forcing
-    points = max(config.quadrature_points, forcing.quadrature_minimum(2))
+    # A band-limited force needs no more samples than it has harmonics (2K + 1), and every harmonic kept
+    # costs each right-hand side evaluation; the internal force of length actuation is not band-limited.
+    exact = forcing.quadrature_minimum(2)
+    points = exact if config.actuation == "force" and exact > 1 else max(config.quadrature_points, exact)
     times = jnp.arange(points) * (forcing.period / points)
     quasi_static = config.replace(dynamics="quasi-static")
     samples = jax.vmap(lambda t: driving_force(t, params, quasi_static, stroke)[0])(times)
@@ -147,21 +150,21 @@ def relaxed_velocity_parts(t, f, rate, separation, params, config, parts, relaxe
 def _scaled_rhs(params: SwimmerParams, config: SwimmerConfig):
     """The ODE in units of the period, ``tau = t/T``, for the state ``Y = (midpoint, L - L0)/T``:
     the stroke (~1/nu) and the drift per cycle are then O(1) whatever nu, so rtol and atol mean the
-    same at every frequency, and ``Ubar = Y_0(cycles)/cycles``."""
-    return lambda tau, state: _rhs(tau, state, params, config)
+    same at every frequency, and ``Ubar = Y_0(cycles)/cycles``. A relaxing B's drive (a few dozen samples
+    and an FFT) is built here, once per solve, not in every evaluation; the sensitivity equations build
+    the right-hand side per evaluation from the differentiated leaves, and so differentiate it too."""
+    relaxed = relaxed_drive(params, config)
+    return lambda tau, state: _rhs(tau, state, params, config, relaxed)
 
 
 @eqx.filter_jit
-def _rhs(tau, state, params: SwimmerParams, config: SwimmerConfig):
+def _rhs(tau, state, params: SwimmerParams, config: SwimmerConfig, relaxed: Relaxed | None):
     """``_scaled_rhs`` as one jitted function: diffrax traces a right-hand side five times (shape checks,
     the first step, the loop), and a jitted function is traced once per program and signature, its
     jaxpr reused after; XLA inlines it."""
     rest, forcing = params.L, params.forcing
     s, period = config.orientation, forcing.period
     t, y = tau * period, state * period
-    # A relaxing B's drive: a few dozen samples and an FFT per evaluation, so that the sensitivity
-    # equations differentiate it with the rest of the right-hand side.
-    relaxed = relaxed_drive(params, config)
     f, rate = driving_force(t, params, config, relaxed=relaxed)
     # The midpoint's rate (U_A + U_B)/2 holds no O(1) part (f_A + f_B = 0), so the solver's
     # error control acts on the drift itself, not on the stroke.

@@ -434,9 +434,21 @@ def _length_contact(value, params: SceneParams, scene: Scene):
     links = np.flatnonzero(_length_links(scene))
     if not links.size:
         return value
-    points = scene.model.quadrature_points
-    closest = jnp.stack([closest_approach(params.drives[i], params.lengths[i], 1.0, points) for i in links])
+    closest = _link_closest(params, scene)[links]
     return eqx.error_if(value, touches(jnp.min(closest), params.lengths), CONTACT_MESSAGE)
+
+
+@eqx.filter_jit  # the eager warnings take it too (op by op it cost ~0.1 s a link)
+def _link_closest(params: SceneParams, scene: Scene):
+    """(N - 1,): each length link's closest approach over a period, the others' length at t = 0 (their
+    motion is the ODE's, whose contact event guards it)."""
+    points = scene.model.quadrature_points
+    return jnp.stack(
+        [
+            closest_approach(drive, rest, 1.0, points) if kind == "length" else rest
+            for kind, drive, rest in zip(scene.links, params.drives, params.lengths, strict=True)
+        ]
+    )
 
 
 def _validated(params: SceneParams):
@@ -527,23 +539,9 @@ def _warn(params: SceneParams, scene: Scene, where: str) -> None:
     if "elastic" in scene.spheres:
         warn_expansion(elastic_peak(params, scene), params.eps, scene.model.order, where)
     warn_first_reflection(
-        _closest_lengths(params, scene), where, "the closest approach of neighbours (length links' strokes)"
-    )
-
-
-# The eager warnings' closest approach, compiled (op by op it cost ~0.1 s a link).
-_closest_approach = eqx.filter_jit(closest_approach)
-
-
-def _closest_lengths(params: SceneParams, scene: Scene) -> np.ndarray:
-    """(N - 1,) host values: each length link's closest approach over a period, the others' length at
-    t = 0 (their motion is the ODE's, whose contact event guards it)."""
-    points = scene.model.quadrature_points
-    return np.array(
-        [
-            float(_closest_approach(drive, rest, 1.0, points)) if kind == "length" else float(rest)
-            for kind, drive, rest in zip(scene.links, params.drives, params.lengths, strict=True)
-        ]
+        np.asarray(_link_closest(params, scene)),
+        where,
+        "the closest approach of neighbours (length links' strokes)",
     )
 
 
