@@ -60,9 +60,11 @@ reproduce: $(STAMP)
 reproduce-quick: $(STAMP)
 	$(BIN)/elastoswim reproduce --quick --out $(OUT)
 
-# Regenerate the stored full-order table (elastoswim/reference/table.json): about 2 h on 2 free cores.
+# Regenerate the stored full-order table (elastoswim/reference/table.json): about 2 h on 2 free cores;
+# then refit variant "calibrated" to it (elastoswim/_calibrated_fit.py).
 reference: $(STAMP)
 	$(BIN)/python -m elastoswim.reference.table
+	$(BIN)/python -m elastoswim.calibration
 
 # The wheel as a user gets it, in a fresh venv, run from outside the checkout (CI runs it).
 wheel-check:

@@ -42,7 +42,7 @@ What the estimate does not cover, because the reference is the model itself: its
 - ``"eps expansion"``: the first neglected order, ``(eps max|f|)^(order + 1)`` relative (the estimate of
   ``ExpansionWarning``);
 - ``"full order"``: where the stored full-order table reaches (its separations, ``eps max|f|`` within its
-  loads), the variant's measured error against the full solution at fixed L (``full_order.model_error``):
+  loads), the variant's measured error against the full solution at fixed L (``comparison.model_error``):
   the model's own error, all of it, as far as the quasi-static full problem goes;
 - variant "calibrated" (fitted to the full solution, ``elastoswim.calibrated``) has one instead:
   ``"calibration"``, its cross-validated error inside the fitted range, ``inf`` outside it; where an
@@ -65,8 +65,9 @@ from functools import partial
 import jax.numpy as jnp
 import numpy as np
 
-from . import full_order
 from ._validate import ModelWarning, warn_user
+from .calibrated import calibrated_range, cross_validated_error, reach_at
+from .comparison import model_error
 from .cycle import METHODS, frequency_error, mean_velocity, stroke_closest_approach
 from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams, params_leaf, with_leaves
 from .rigid_pair import first_reflection_error_near
@@ -412,10 +413,8 @@ def _closest_approach(params: SwimmerParams, config: SwimmerConfig) -> float:
 
 def _calibrated_error(params: SwimmerParams, config: SwimmerConfig) -> float:
     """Variant "calibrated"'s error against the full solution: its cross-validated error inside the
-    fitted range (``calibrated.cross_validation``, interior separations), ``inf`` outside it (the fitted
+    fitted range (``calibration.cross_validation``, interior separations), ``inf`` outside it (the fitted
     powers extrapolate), where the stroke's closest approach counts as the separation."""
-    from .calibrated import calibrated_range, cross_validated_error, reach_at
-
     forcing = params.forcing
     closest = _closest_approach(params, config)
     if closest < calibrated_range()[0][0] or float(params.eps) * forcing.peak() > reach_at(closest):
@@ -435,7 +434,7 @@ def _model_errors(params: SwimmerParams, config: SwimmerConfig) -> dict:
         "eps expansion": (float(params.eps) * forcing.peak()) ** (config.order + 1),
         **solid,
     }
-    measured = full_order.model_error(config.variant, float(params.eps) * forcing.peak(), float(params.L))
+    measured = model_error(config.variant, float(params.eps) * forcing.peak(), float(params.L))
     if measured is not None:  # the full solution's verdict, where its table reaches
         errors["full order"] = measured
     return errors

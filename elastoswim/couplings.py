@@ -38,6 +38,7 @@ import jax.numpy as jnp
 from ._poly import Poly
 from ._validate import variant_coefficients
 from .axial import axial_field, axial_of
+from .calibrated import calibrated_corrections
 from .constants import (
     AMBIENT_SHAPE2,
     CONSISTENT,
@@ -223,8 +224,6 @@ def velocity_monomials(config: SwimmerConfig) -> tuple[Monomials, Monomials]:
     Variant "calibrated": the consistent tables plus the fitted float monomials of ``elastoswim.calibrated``.
     """
     if config.variant == "calibrated":
-        from .calibrated import calibrated_corrections
-
         table_a, table_b = velocity_monomials(config.replace(variant="consistent"))
         fit_a, fit_b = calibrated_corrections(config.orientation)
         return merge(table_a, fit_a), merge(table_b, fit_b)

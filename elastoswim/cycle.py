@@ -50,6 +50,7 @@ from ._validate import (
     warn_expansion,
     warn_user,
 )
+from .calibrated import warn_outside
 from .couplings import (
     Monomials,
     SharedPowers,
@@ -391,8 +392,6 @@ def _warn(where: str, params, method, config, ubar=None, drift=None) -> None:
         _warn_frequency(where, params, config)
     closest = float(stroke_closest_approach(params, config))
     if config.variant == "calibrated":  # fitted to the full solution: its range, not the first reflection's
-        from .calibrated import warn_outside
-
         warn_outside(closest, float(np.max(params.eps * params.forcing.peak())), where)
     else:
         warn_first_reflection(closest, where)

@@ -177,9 +177,10 @@ def paper_table() -> list[dict]:
 def full_order_section(quick: bool = False) -> tuple[list[str], dict]:
     """The verdict of the full-order table (``elastoswim.full_order``): markdown lines and their data;
     ``quick``: every other eps (each model value is a call of its own)."""
-    from .calibrated import FIT_MIN_L, cross_validation, interior
-    from .full_order import EPS as TABLE_EPS
-    from .full_order import compare, load_table
+    from .calibration import FIT_MIN_L, cross_validation, interior
+    from .comparison import EPS as TABLE_EPS
+    from .comparison import compare
+    from .full_order import load_table
 
     table = load_table()
     comparison = compare(table, eps=TABLE_EPS[1::2] if quick else TABLE_EPS)

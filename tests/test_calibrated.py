@@ -1,4 +1,5 @@
-"""Variant "calibrated" (elastoswim.calibrated): the consistent model plus fitted powers of 1/L.
+"""Variant "calibrated" (elastoswim.calibrated, fitted by elastoswim.calibration): the consistent model plus
+fitted powers of 1/L.
 
 What the fit is not told and must find anyway (the rigid pair's next coefficient, A's s-independence far
 away), its error against the full solution in and out of the fit, the limit L -> inf (the asymptotic
@@ -13,7 +14,8 @@ import numpy as np
 import pytest
 
 import elastoswim as es
-from elastoswim import calibrated, rigid_pair
+from elastoswim import calibrated, calibration, rigid_pair
+from elastoswim.comparison import compare
 from elastoswim.couplings import laurent_sum, merge, swimming_coefficients, velocity_monomials
 from elastoswim.full_order import load_table
 
@@ -31,7 +33,7 @@ def test_the_rigid_fit_finds_the_second_reflection_and_the_exact_pair():
     """Rotne-Prager is exact through 1/L^3; the fit to the Stimson-Jeffery mobility finds the next terms,
     ``-15/(4 L^4)`` and no 1/L^5 (Jeffrey & Onishi 1984; measured -3.7492 and -0.05 from L = 3), and
     matches the exact pair over its range."""
-    fit_a, fit_b = calibrated.corrections()
+    fit_a, fit_b = calibration.corrections()
     assert abs(fit_a[(0, 1, -4)] + 15 / 4) < 2e-3
     assert abs(fit_a[(0, 1, -5)]) < 0.1
     assert all(fit_b[key] == -c for key, c in fit_a.items() if key[0] == 0)  # A and B opposite: no swimming
@@ -48,7 +50,7 @@ def test_the_rigid_fit_finds_the_second_reflection_and_the_exact_pair():
 def test_the_fit_finds_that_A_alone_does_not_depend_on_s():
     """The s^4 terms are fitted with a constant for both spheres; A's must come out ~0 (it has no
     deformable body), B's the isolated sphere's s^4 mobility (~0.086)."""
-    fit_a, fit_b = calibrated.corrections()
+    fit_a, fit_b = calibration.corrections()
     assert abs(fit_b[(4, 5, 0)]) > 0.05
     assert abs(fit_a[(4, 5, 0)]) < 0.02 * abs(fit_b[(4, 5, 0)])
 
@@ -57,11 +59,11 @@ def test_calibrated_matches_the_full_solution_where_it_was_fitted():
     """Ubar at every fitted table point (L >= 3) within the data's error bar (measured: <= 4.1e-5 relative,
     the bars 5e-5 .. 4e-4), where the consistent variant is off by up to 2.5e-2 (its missing powers of 1/L
     near contact, its missing eps^5 far apart)."""
-    comparison = es.full_order.compare(TABLE, eps=(0.05, 0.1, 0.2))
+    comparison = compare(TABLE, eps=(0.05, 0.1, 0.2))
     for i, L in enumerate(TABLE.L):
         for j, eps in enumerate(comparison.eps):
             full, bar = comparison.full[i, j], comparison.error[i, j]
-            if not np.isfinite(full) or L < calibrated.FIT_MIN_L:
+            if not np.isfinite(full) or L < calibration.FIT_MIN_L:
                 continue
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", es.ModelWarning)
@@ -75,14 +77,14 @@ def test_cross_validation_beats_the_consistent_model_inside_the_range():
     """Each interior separation left out of the fit: the calibrated Ubar there is within 3e-4 (measured
     <= 9.6e-5, at L = 4), better than the consistent variant's worst at that L (2.8e-3 at L = 4); at the
     ends of the fitted range it extrapolates."""
-    L, relative = calibrated.cross_validation(eps=(0.05, 0.1, 0.2))
+    L, relative = calibration.cross_validation(eps=(0.05, 0.1, 0.2))
     model = velocity_monomials(CONSISTENT)
     full, _ = TABLE.mean_velocity(np.array([0.05, 0.1, 0.2]))
     consistent = (
-        calibrated.fixed_L_mean_velocity(model, np.array([0.05, 0.1, 0.2])[None, :], TABLE.L[:, None]) / full
+        calibration.fixed_L_mean_velocity(model, np.array([0.05, 0.1, 0.2])[None, :], TABLE.L[:, None]) / full
         - 1
     )
-    interior = calibrated.interior(L)
+    interior = calibration.interior(L)
     assert interior.sum() >= 3
     assert np.nanmax(np.abs(relative[interior])) < 3e-4
     assert np.all(
@@ -95,7 +97,7 @@ def test_fixed_L_mean_velocity_is_the_quadrature_method():
     for config in (CONSISTENT, CALIBRATED):
         tables = velocity_monomials(config)
         expected = float(es.mean_velocity(params(0.1, 10.0), "quadrature", config))
-        np.testing.assert_allclose(calibrated.fixed_L_mean_velocity(tables, 0.1, 10.0), expected, rtol=1e-12)
+        np.testing.assert_allclose(calibration.fixed_L_mean_velocity(tables, 0.1, 10.0), expected, rtol=1e-12)
 
 
 def test_far_away_calibrated_is_the_consistent_model():
@@ -107,7 +109,7 @@ def test_far_away_calibrated_is_the_consistent_model():
         return merge(a, b, 0.5), merge(b, {key: -c for key, c in a.items()}, 0.5)
 
     for fit, table in zip(
-        parts(*calibrated.corrections()), parts(*velocity_monomials(CONSISTENT)), strict=True
+        parts(*calibration.corrections()), parts(*velocity_monomials(CONSISTENT)), strict=True
     ):
         for j in range(4):
             slowest = max((m for n, _, m in table if n == j), default=None)
@@ -182,8 +184,24 @@ def test_calibrated_refuses_the_switches_it_was_not_fitted_with(switch):
         es.SwimmerConfig(variant="calibrated", **switch)
 
 
+def test_the_stored_fit_is_the_fit_of_the_stored_table():
+    """The model reads the fit as data (elastoswim/_calibrated_fit.py); refitting the stored table gives it
+    again: the table's digest exactly, the floats to 1e-10 (least squares on another BLAS may differ in the
+    last digits; on the machine that wrote it they are equal)."""
+    from elastoswim import _calibrated_fit as stored
+
+    fresh = calibration.fit()
+    assert stored.TABLE_SHA256 == fresh["digest"] == calibration.table_digest()
+    for table, refit in zip((stored.CORRECTIONS_A, stored.CORRECTIONS_B), fresh["corrections"], strict=True):
+        assert table.keys() == refit.keys()
+        np.testing.assert_allclose([table[key] for key in table], [refit[key] for key in table], rtol=1e-10)
+    assert stored.SEPARATIONS == fresh["separations"] and stored.REACH == fresh["reach"]
+    np.testing.assert_allclose(stored.CROSS_VALIDATED_ERROR, fresh["cross_validated_error"], rtol=1e-8)
+    assert calibrated.cross_validated_error() == stored.CROSS_VALIDATED_ERROR
+
+
 def test_the_calibrated_tables_are_the_consistent_ones_plus_the_fit():
-    fit = calibrated.corrections()
+    fit = calibrated.calibrated_corrections(1)
     for table, model, correction in zip(
         velocity_monomials(CALIBRATED), velocity_monomials(CONSISTENT), fit, strict=True
     ):

@@ -1,4 +1,4 @@
-"""The stored full-order table (elastoswim.full_order) and the verdict it gives.
+"""The stored full-order table (elastoswim.full_order) and the verdict it gives (elastoswim.comparison).
 
 The table holds finite-element solves of the whole quasi-static problem (elastoswim/reference/table.json);
 a fresh coarse solve must reproduce an entry within the coarse mesh's error, the exact scaling and the
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import elastoswim as es
-from elastoswim import full_order
-from elastoswim.full_order import compare, load_table
+from elastoswim.comparison import compare, model_error
+from elastoswim.full_order import load_table
 
 TABLE = load_table()
 
@@ -85,11 +85,11 @@ def test_model_error_interpolates_the_table_and_stays_silent_outside():
     i = int(np.argmax(comparison.L))
     exact = abs(comparison.relative("consistent")[i, 1]) + comparison.error[i, 1] / abs(comparison.full[i, 1])
     np.testing.assert_allclose(
-        full_order.model_error("consistent", comparison.eps[1], comparison.L[i]), exact, rtol=1e-12
+        model_error("consistent", comparison.eps[1], comparison.L[i]), exact, rtol=1e-12
     )
-    assert full_order.model_error("consistent", 0.05, 1e3) is None  # beyond the table's separations
-    assert full_order.model_error("consistent", 10.0, 10.0) is None  # beyond its loads
-    assert full_order.model_error("paper", 0.05, 12.0) > 0.9
+    assert model_error("consistent", 0.05, 1e3) is None  # beyond the table's separations
+    assert model_error("consistent", 10.0, 10.0) is None  # beyond its loads
+    assert model_error("paper", 0.05, 12.0) > 0.9
 
 
 def test_a_missing_table_says_how_to_make_it(tmp_path):

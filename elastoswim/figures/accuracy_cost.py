@@ -331,7 +331,8 @@ def against_the_full_solution(lengths) -> dict:
     """``{(variant, L): (model error, full solution's own error, its ms per value)}`` at ``EPS`` from the stored
     full-order table: each variant's fixed-L model (quadrature, small stroke) against the truth, and the cost
     of the truth (the coupled solves of one odd-part fit, over the eps one fit serves: every eps at that L)."""
-    from elastoswim.full_order import compare, load_table
+    from elastoswim.comparison import compare
+    from elastoswim.full_order import load_table
 
     table = load_table()
     comparison = compare(table, eps=(EPS,))

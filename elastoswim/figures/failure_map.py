@@ -149,8 +149,8 @@ def full_order_panels(axes, quick: bool) -> None:
     """(g), (h): |model / full - 1| of each variant over the stored table's (L, eps), with 1 % and 10 % lines."""
     from matplotlib.colors import LogNorm
 
-    from elastoswim.full_order import EPS as TABLE_EPS
-    from elastoswim.full_order import compare
+    from elastoswim.comparison import EPS as TABLE_EPS
+    from elastoswim.comparison import compare
 
     comparison = compare(eps=TABLE_EPS[1::2] if quick else TABLE_EPS)  # each model value is a separate call
     order = np.argsort(comparison.L)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from elastoswim.full_order import EPS, compare
+from elastoswim.comparison import EPS, compare
 
 from ._common import label_log_axis, parse_args, run_as_program, save
 
