@@ -19,7 +19,6 @@ from .choose import MethodChoice as MethodChoice
 from .choose import choose_for_grid as choose_for_grid
 from .choose import choose_method as choose_method
 from .couplings import sphere_velocities as sphere_velocities
-from .cycle import METHODS as METHODS
 from .cycle import MeanRates as MeanRates
 from .cycle import mean_rates as mean_rates
 from .cycle import mean_velocity as mean_velocity
@@ -50,6 +49,7 @@ from .forcing import Fourier as Fourier
 from .forcing import Negated as Negated
 from .forcing import Periodic as Periodic
 from .forcing import Sinusoid as Sinusoid
+from .methods import METHODS as METHODS
 from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
 from .params import SwimmerConfig as SwimmerConfig
 from .params import SwimmerParams as SwimmerParams

@@ -22,7 +22,7 @@ at rtol r by ``ODE_SAFETY |U(r) - U(r')|`` with r' the next
 tighter tolerance (the last, 1e-12, against the reference), computed only if nothing cheaper meets tol.
 If |Ubar| = 0 the tolerance is absolute.
 
-Candidates are tried in order of cost (``METHODS``, then the ODE's tolerances from loose to tight),
+Candidates are tried in order of cost (``methods.REGISTRY``, then the ODE's tolerances from loose to tight),
 each at the lowest order that suffices.
 
 Scenes (``SceneParams`` and a ``Scene`` in place of the swimmer's params and config): the swimmer's scene
@@ -68,7 +68,8 @@ import numpy as np
 from ._validate import ModelWarning, warn_user
 from .calibrated import calibrated_range, cross_validated_error, reach_at
 from .comparison import model_error
-from .cycle import METHODS, frequency_error, mean_velocity, stroke_closest_approach
+from .cycle import frequency_error, mean_velocity, stroke_closest_approach
+from .methods import QUADRATURES, cost_rank
 from .params import MIN_QUADRATURE_POINTS, SwimmerConfig, SwimmerParams, params_leaf, with_leaves
 from .rigid_pair import first_reflection_error_near
 from .scene import (
@@ -177,9 +178,9 @@ def choose_method(
 
     # The model first: it checks the inputs (contact, L <= 2, ...) with its own errors, which the model
     # errors' host arithmetic below would turn into a ZeroDivisionError or a NaN.
-    values = {method: {top: ubar(method)} for method in METHODS[:-1]}
+    values = {method: {top: ubar(method)} for method in QUADRATURES}
     model_errors = _model_errors(params, config)
-    _closed, quadrature, stroke = (values[m][top] for m in METHODS[:-1])
+    quadrature, stroke = values["quadrature"][top], values["stroke"][top]
     scale = abs(stroke) if relative else 1.0
     if scale == 0.0:  # Ubar = 0 (e.g. a rigid or symmetric swimmer): only an absolute tolerance is meaningful
         scale = 1.0
@@ -194,7 +195,7 @@ def choose_method(
         remainder += STROKE_REMAINDER * d**2 * abs(stroke)
     estimates = {}
     orders = (top,) if config.variant == "calibrated" else range(top + 1)  # fitted at order 3 only
-    for method in METHODS[:-1]:
+    for method in QUADRATURES:
         for k in orders:
             if candidate_rank((method, k)) < floor:
                 continue
@@ -225,14 +226,14 @@ def check_tolerance(tol, where: str) -> None:
 
 def candidate_rank(key: tuple) -> tuple:
     """A swimmer candidate's place in ``choose_method``'s search order, cheapest first: the three cheap
-    methods by ``METHODS`` and order, then the ODE's constant steps by their count, then its adaptive
-    tolerances from loose to tight."""
+    methods by cost (``methods.REGISTRY``) and order, then the ODE's constant steps by their count, then its
+    adaptive tolerances from loose to tight."""
     method, order, *rest = key
     if not rest:
-        return (METHODS.index(method), order, 0.0)
+        return (cost_rank(method), order, 0.0)
     if rest[0] == "constant":
-        return (len(METHODS) - 1, 0, float(rest[1]))
-    return (len(METHODS), 0, -math.log10(rest[0]))
+        return (cost_rank("ode"), 0, float(rest[1]))
+    return (cost_rank("ode") + 1, 0, -math.log10(rest[0]))
 
 
 def grid_corners(params: SwimmerParams, grid) -> list[SwimmerParams]:

@@ -72,11 +72,10 @@ from .dynamics import (
     relaxed_velocity_parts,
 )
 from .forcing import closest_approach, cycle_mean
+from .methods import check_method
 from .params import SwimmerConfig, SwimmerParams, array_paths, params_leaf, touches, with_leaves
 from .rigid_pair import warn_first_reflection
 
-# In order of cost.
-METHODS = ("closed", "quadrature", "stroke", "ode")
 # DriftWarning when |d<L>/dt| under force actuation exceeds this fraction of |Ubar| (plus round-off).
 DRIFT_WARN = 1e-2
 # FrequencyWarning when the solid model's estimated error in time (``frequency_error``) exceeds this.
@@ -358,8 +357,7 @@ _rates_jit = eqx.filter_jit(_rates)
 
 def _check_inputs(params, method, config, where: str = "mean_velocity") -> None:
     """Python-level checks (types, precision)."""
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    check_method(method, where)
     if not isinstance(config, SwimmerConfig):
         raise TypeError("config must be a SwimmerConfig")
     if not isinstance(params, SwimmerParams):
@@ -441,7 +439,7 @@ def mean_rates(
 def mean_velocity(
     params: SwimmerParams, method: str = "ode", config: SwimmerConfig = SwimmerConfig()
 ) -> jax.Array:
-    """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``METHODS``.
+    """Cycle-mean swimming velocity Ubar (units of U_ch, along e_z); ``method`` in ``methods.METHODS``.
 
     jit-compiled once per (method, config, shapes); new parameter values reuse the compiled program.
     Works under ``jax.jit``, ``jax.vmap``, ``jax.grad``, ``jax.jvp``, ``jax.jacfwd`` and ``jax.jacrev``; through

@@ -38,8 +38,9 @@ import optax
 
 from ._progress import Progress
 from ._validate import DriftWarning, is_concrete, readable, warn_user
-from .cycle import METHODS, _rates_jit
+from .cycle import _rates_jit
 from .forcing import Fourier
+from .methods import check_method
 from .params import CONTACT, SwimmerConfig, SwimmerParams
 from .rigid_pair import first_reflection_approach
 from .scene import Scene, scene_means
@@ -184,8 +185,7 @@ def optimise_forcing(
         )
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    check_method(method, "optimise_forcing")
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
     if not tol > 0:

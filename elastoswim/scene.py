@@ -32,9 +32,10 @@ import numpy as np
 
 from ._validate import as_real, eps_failure, guard, is_concrete, readable, require_float64, warn_expansion
 from .couplings import SPHERE_KINDS, pair_monomials, self_monomials
-from .cycle import METHODS, mean_velocity
+from .cycle import mean_velocity
 from .dynamics import CONTACT_MESSAGE, _integrate, final_state, simulate
 from .forcing import AbstractForcing, Fourier, Negated, closest_approach, cycle_mean
+from .methods import METHODS
 from .params import CONTACT, SwimmerConfig, SwimmerParams, length_failures, touches
 from .rigid_pair import warn_first_reflection
 
@@ -477,7 +478,7 @@ def as_swimmer(params: SceneParams, scene: Scene) -> tuple[SwimmerParams, Swimme
 
 def scene_methods(scene: Scene) -> tuple[str, ...]:
     """The methods ``scene_mean_velocity`` takes for the scene, cheapest first: the swimmer's four for the
-    swimmer's scene (``cycle.METHODS``); "quadrature" (exact to the model, no ODE) and "ode" for a scene
+    swimmer's scene (``methods.METHODS``); "quadrature" (exact to the model, no ODE) and "ode" for a scene
     whose links are all length links; "ode" otherwise."""
     return METHODS if is_swimmer(scene) else _engine_methods(scene)
 

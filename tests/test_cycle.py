@@ -342,3 +342,18 @@ def test_sensitivity_equations_equal_forward_mode_through_the_solver(variant, ac
     through = jax.jacfwd(lambda q: _solved_means(q, config.replace(adjoint="forward"))[0])(p)
     for a, b in zip(jax.tree.leaves(grad), jax.tree.leaves(through), strict=True):
         np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-12 * float(jnp.max(jnp.abs(b))))
+
+
+def test_the_registry_lists_every_method_and_only_those():
+    """Every registered method runs; an unregistered name is refused with the registry's list; the methods
+    without time steps are the choice's cheap candidates, in the registry's order."""
+    from elastoswim.methods import QUADRATURES, REGISTRY, cost_rank
+
+    p = es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))
+    values = [float(es.mean_velocity(p, m.name, es.SwimmerConfig())) for m in REGISTRY]
+    # the stroke is 0.4 on L = 10, and "closed" keeps only the far field: 5.6 % off (measured)
+    np.testing.assert_allclose(values, values[-1], rtol=0.1)
+    assert es.METHODS == tuple(m.name for m in REGISTRY) and QUADRATURES == ("closed", "quadrature", "stroke")
+    assert [cost_rank(m) for m in es.METHODS] == list(range(len(REGISTRY)))
+    with pytest.raises(ValueError, match=r"mean_velocity: method must be one of \('closed'"):
+        es.mean_velocity(p, "magic", es.SwimmerConfig())
