@@ -50,6 +50,7 @@ from ._validate import (
     warn_expansion,
     warn_user,
 )
+from .actuation import driving_force, prescribed_separation, relaxed_drive, relaxed_velocity_parts
 from .calibrated import warn_outside
 from .couplings import (
     Monomials,
@@ -63,14 +64,7 @@ from .couplings import (
     sphere_velocities,
     velocity_degree,
 )
-from .dynamics import (
-    cycle_mean_sensitivities,
-    cycle_means,
-    driving_force,
-    prescribed_separation,
-    relaxed_drive,
-    relaxed_velocity_parts,
-)
+from .dynamics import cycle_mean_sensitivities, cycle_means
 from .forcing import closest_approach, cycle_mean
 from .methods import check_method
 from .params import SwimmerConfig, SwimmerParams, array_paths, params_leaf, touches, with_leaves
@@ -212,7 +206,7 @@ def _closed(params, config):
 
 
 def _relaxed_moments(params, config):
-    """``(<phi>, <f phi>), <f shift>, <f^2>`` of a relaxing B at fixed L (``dynamics.relaxed_drive``): the moments of
+    """``(<phi>, <f phi>), <f shift>, <f^2>`` of a relaxing B at fixed L (``actuation.relaxed_drive``): the moments of
     the relaxed shape's force ``phi`` and of the sliding surface's displacement, sampled over one period
     (exact for a band-limited force)."""
     relaxed = relaxed_drive(params, config, stroke=False)

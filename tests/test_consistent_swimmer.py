@@ -126,8 +126,8 @@ def test_length_actuation_force_holds_the_prescribed_stroke(variant):
     """Under length actuation L(t) is prescribed (periodic by construction); what can fail is the internal
     force: it must make the pair's stroke rate the prescribed one, and for rigid spheres it is exactly
     profile / g(L) (g the first-reflection pair mobility)."""
+    from elastoswim.actuation import internal_force
     from elastoswim.couplings import sphere_velocities
-    from elastoswim.dynamics import internal_force
 
     config = C(variant=variant, actuation="length", sliding=False)
     for eps, L, profile in [(0.1, 10.0, 0.7), (0.3, 4.0, -0.9), (0.0, 6.0, 0.5)]:
