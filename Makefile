@@ -76,6 +76,7 @@ derive: $(STAMP)
 	$(BIN)/python derivation/elastic_sphere.py
 	$(BIN)/python derivation/strain_coupling.py
 	$(BIN)/python derivation/dynamic_response.py
+	$(BIN)/python derivation/two_elastic.py --derive
 
 # The documentation site (mkdocs.yml, pages in docs/, the API reference from the docstrings) into $(OUT)/site.
 # The docs extra only: mkdocstrings reads the source statically, so the build imports no JAX.

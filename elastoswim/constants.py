@@ -219,10 +219,15 @@ CENTRE_DISPLACEMENT3_PAPER = -Fr(45, 38)
 SHAPE3_PAPER_FIELDS_WITH_ANGLE_SHIFT = -C * (1661 * C**2 + 1116) / 1824
 # The correct Piola balance with the paper's fields leaves (15/4) f^2 (x, y, 0) at O(eps^2).
 PIOLA_RESIDUAL2_PAPER = Fr(15, 4)
-# Faxen law of r = 1 + delta P2 (docs/physics.md section 1.4): U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v.
+# Faxen law of r = 1 + delta P2 to O(delta) (docs/physics.md section 1.4):
+# U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v + (delta/20) d_zz Lap v. The last (quartic) term acts on
+# flows of degree >= 4 only; it is the O(delta) part of the prolate spheroid's Faxen law (semi-axes 1 + delta,
+# 1 - delta/2; Kim & Karrila 1991, Microhydrodynamics, ch. 3), derived by domain perturbation in
+# derivation/two_elastic.py (``shape_faxen_law``).
 FAXEN_SPHERE = Fr(1, 6)
 FAXEN_P2_LAPLACIAN = -Fr(1, 6)
 FAXEN_P2_AXIAL = Fr(1, 2)
+FAXEN_P2_QUARTIC = Fr(1, 20)
 
 # --------------------------------------------------------------------------------------------
 # The completed swimming speed at fixed L (derivation/strain_coupling.py; docs/physics.md section 2.5).

@@ -15,7 +15,7 @@ with A's rigid field and ``F_B = 1 + (1/6 + (31/228) eps^2 f_B^2) Lap`` (the pri
 Variant "consistent" completes the first reflection (coefficients from ``derivation/``): B's own fields
 from the corrected solid problem (``U_2 = -37/380``, ``s^(2) = -(37/76) f^2 P2``,
 ``s^(3) = -(1213/50160) f^3 P3`` with B's centroid as its position); B's Faxen law is that of its P2 shape,
-``U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v``; and three couplings the paper drops, each
+``U = v + (1/6)(1 - delta) Lap v + (delta/2) d_zz v + (delta/20) d_zz Lap v``; and three couplings the paper drops, each
 switchable (``SwimmerConfig``): ``deformation`` (B's P2 shape
 ``delta_2 = s eps f_A (-(15/4)/L^2 + (105/19)/L^4)`` in A's strain: its mobility ``f_B delta_2/5``, its
 Faxen law, and its flow at A), ``reflection`` (B's shape from its own flow reflected by A,
@@ -44,6 +44,7 @@ from .constants import (
     CONSISTENT,
     FAXEN_P2_AXIAL,
     FAXEN_P2_LAPLACIAN,
+    FAXEN_P2_QUARTIC,
     FAXEN_SPHERE,
     PAPER,
     REFLECTED_SHAPE2,
@@ -140,9 +141,14 @@ def _consistent_couplings(config: SwimmerConfig, faxen):
     # A's flow along the axis at B: v_z(z_A + s L) = value(L), so E_zz = s value'(L), d_zz v_z = value''(L).
     strain = s * rigid.value.derivative()
     curvature = rigid.value.derivative().derivative()
-    # Faxen law of B's P2 shape delta, per delta: (-1/6) Lap v + (1/2) d_zz v (faxen.faxen_deformed).
+    # Faxen law of B's P2 shape delta, per delta: (-1/6) Lap v + (1/2) d_zz v + (1/20) d_zz Lap v
+    # (faxen.faxen_deformed); on the axis d_zz Lap v_z is the second derivative of Lap v_z along it.
     shape_faxen = (
-        FAXEN_P2_LAPLACIAN * rigid.laplacian + FAXEN_P2_AXIAL * curvature if config.faxen else Poly()
+        FAXEN_P2_LAPLACIAN * rigid.laplacian
+        + FAXEN_P2_AXIAL * curvature
+        + FAXEN_P2_QUARTIC * rigid.laplacian.derivative().derivative()
+        if config.faxen
+        else Poly()
     )
     if config.order >= 2:
         delta_self = CONSISTENT.shape[2].legendre().get(2, 0)  # s^(2) = delta_self f_B^2 P2

@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
 from ._validate import as_real, eps_failure, finite_failure, guard, overflow_failure, readable
-from .constants import FAXEN_P2_AXIAL, FAXEN_P2_LAPLACIAN, FAXEN_SPHERE, PAPER
+from .constants import FAXEN_P2_AXIAL, FAXEN_P2_LAPLACIAN, FAXEN_P2_QUARTIC, FAXEN_SPHERE, PAPER
 
 
 def second_derivative(u, x0, direction):
@@ -72,18 +72,22 @@ def faxen_paper_elastic(
 def faxen_deformed(u: Callable, x0: Float[ArrayLike, 3], delta: Float[ArrayLike, ""]) -> Float[Array, ""]:
     """Axial velocity of a force-free sphere ``r = 1 + delta P2`` at x0 in an axisymmetric flow u.
 
-    ``U_z = v_z + (1/6)(1 - delta) Lap v_z + (delta/2) d_zz v_z`` to O(delta) (docs/physics.md section 2);
-    the symmetry axis of the flow and of the body is e_z through x0. Returns a scalar.
+    ``U_z = v_z + (1/6)(1 - delta) Lap v_z + (delta/2) d_zz v_z + (delta/20) d_zz Lap v_z`` to O(delta)
+    (docs/physics.md section 1.4; the last term, on flows of degree >= 4, by fourth-order autodiff); the
+    symmetry axis of the flow and of the body is e_z through x0. Returns a scalar.
     """
     x0, delta = _point(x0, "faxen_deformed"), as_real(delta, "faxen_deformed")
-    axial = jnp.array([0.0, 0.0, 1.0])
+    axial = jnp.array([0.0, 0.0, 1.0], dtype=x0.dtype)
     uz = lambda x: u(x)[2]  # noqa: E731
-    lap = laplacian(lambda x: u(x)[2:], x0)[0]
+    lap_uz = lambda x: laplacian(lambda y: u(y)[2:], x)[0]  # noqa: E731
+    lap = lap_uz(x0)
     dzz = second_derivative(uz, x0, axial)
+    dzz_lap = second_derivative(lap_uz, x0, axial)
     out = (
         uz(x0)
         + float(FAXEN_SPHERE) * (1.0 + float(6 * FAXEN_P2_LAPLACIAN) * delta) * lap
         + float(FAXEN_P2_AXIAL) * delta * dzz
+        + float(FAXEN_P2_QUARTIC) * delta * dzz_lap
     )
     return guard(
         out, finite_failure(x0, "x0"), finite_failure(delta, "delta"), overflow_failure(out, "faxen_deformed")

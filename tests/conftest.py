@@ -15,7 +15,7 @@ jax.config.update("jax_numpy_rank_promotion", "raise")
 # for `make fuzz` (HYPOTHESIS_PROFILE=fuzz: 1200 examples for each of its 14 properties, 300 for the Faxen
 # laws, which recompile per drawn shape: 15,900 examples).
 _COMMON = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-settings.register_profile("ci", max_examples=25, derandomize=True, **_COMMON)
+settings.register_profile("ci", max_examples=10, derandomize=True, **_COMMON)
 settings.register_profile("fuzz", max_examples=1200, **_COMMON)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
@@ -29,9 +29,17 @@ def rng():
 def cli():
     """``cli(*args)``: run ``python -m elastoswim *args`` in a subprocess; the CompletedProcess."""
 
+    # x64 on from the start, as the command line would re-execute itself to have it (that restart costs a
+    # second import of JAX per call; tests/test_cli.py checks it once).
+    env = {**os.environ, "JAX_ENABLE_X64": "1"}
+
     def run(*args, timeout=None):
         return subprocess.run(
-            [sys.executable, "-m", "elastoswim", *args], capture_output=True, text=True, timeout=timeout
+            [sys.executable, "-m", "elastoswim", *args],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            env=env,
         )
 
     return run

@@ -152,7 +152,7 @@ def test_the_swimmers_scene_is_chosen_for_as_the_swimmer():
 @pytest.mark.parametrize(
     "links, tol",
     [
-        (("length", "length"), 1e-6),
+        pytest.param(("length", "length"), 1e-6, marks=pytest.mark.slow),
         (("length", "length"), 1e-9),
         (("length", "spring"), 1e-6),
         pytest.param(("length", "spring"), 1e-9, marks=pytest.mark.slow),

@@ -1,12 +1,36 @@
 """The command line's subcommands from a subprocess: ``ubar``, ``sweep`` and ``optimise`` print numbers
-(``--json`` parses and equals the library), draw progress bars, and reject bad arguments with exit 2."""
+(``--json`` parses and equals the library), draw progress bars, and reject bad arguments with exit 2 (those,
+and ``--help``, through ``cli.main`` in this process: a subprocess would spend seconds importing JAX)."""
 
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+import warnings
 
 import numpy as np
 import pytest
+
+from elastoswim import cli as command_line
+
+
+@pytest.fixture
+def in_process(capsys):
+    """``in_process(*args)``: ``(exit code, stdout, stderr)`` of ``cli.main(args)`` here, its global warning
+    settings restored."""
+
+    def run(*args):
+        with warnings.catch_warnings():
+            try:
+                code = command_line.main(list(args))
+            except SystemExit as stop:  # argparse's errors and --help
+                code = stop.code
+        out = capsys.readouterr()
+        return code, out.out, out.err
+
+    return run
 
 
 def test_ubar_json_and_gradients(cli):
@@ -65,13 +89,14 @@ def test_optimise_quick_json(cli):
     assert 1.0 < data["ratio_to_sinusoid"] <= 8 / 3
 
 
-def test_optimise_where_the_sinusoid_does_not_swim(cli):
+def test_optimise_where_the_sinusoid_does_not_swim_draws_a_progress_bar(cli):
     result = cli("optimise", "--quick", "--harmonics", "2", "--eps", "0")
     assert result.returncode == 0, result.stderr
-    assert "the sinusoid does not swim here" in result.stdout
+    assert "the sinusoid does not swim here" in result.stdout and "100/100 steps" in result.stderr
 
 
-def test_optimise_draws_a_progress_bar(cli):
+@pytest.mark.slow
+def test_optimise_reports_its_ratio_to_the_sinusoid(cli):
     result = cli("optimise", "--quick", "--harmonics", "2")
     assert result.returncode == 0, result.stderr
     assert "100/100 steps" in result.stderr and "x the sinusoid" in result.stdout
@@ -94,16 +119,39 @@ def test_optimise_draws_a_progress_bar(cli):
         (("nonsense",), "invalid choice"),
     ],
 )
-def test_bad_arguments_exit_2_with_a_reason(args, reason, cli):
-    result = cli(*args)
-    assert result.returncode == 2
-    assert reason in result.stderr and len(result.stderr.strip().splitlines()[-1]) < 300
+def test_bad_arguments_exit_2_with_a_reason(args, reason, in_process):
+    code, _, err = in_process(*args)
+    assert code == 2
+    assert reason in err and len(err.strip().splitlines()[-1]) < 300
+
+
+def test_a_bad_argument_from_a_subprocess(cli):
+    result = cli("ubar", "--L", "1.5")
+    assert result.returncode == 2 and "L must be > 2" in result.stderr
 
 
 @pytest.mark.parametrize("command", [(), ("ubar",), ("sweep",), ("optimise",), ("reproduce",)])
-def test_help(command, cli):
-    result = cli(*command, "--help")
-    assert result.returncode == 0 and "usage: elastoswim" in result.stdout
+def test_help(command, in_process):
+    code, out, _ = in_process(*command, "--help")
+    assert code == 0 and "usage: elastoswim" in out
+
+
+def test_the_command_line_restarts_itself_in_float64(cli):
+    """Started without x64 (the suite's subprocesses have it), it re-executes itself with it: the value is
+    the float64 library's."""
+    import elastoswim as es
+
+    env = {key: value for key, value in os.environ.items() if key != "JAX_ENABLE_X64"}
+    args = "ubar --eps 0.1 --L 10 --nu 10 --method closed --variant paper --json --quiet".split()
+    result = subprocess.run(
+        [sys.executable, "-m", "elastoswim", *args], capture_output=True, text=True, env=env
+    )
+    assert result.returncode == 0, result.stderr
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        params = es.SwimmerParams(0.1, 10.0, es.Sinusoid(10.0))
+        expected = float(es.mean_velocity(params, "closed", es.SwimmerConfig(variant="paper")))
+    assert json.loads(result.stdout)["ubar"] == expected
 
 
 def test_the_parser_offers_the_library_s_methods_and_variants():

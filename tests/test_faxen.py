@@ -1,5 +1,6 @@
 """Faxen operators: exact on uniform, linear and quadratic flows; Rotne-Prager on the axis."""
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -7,6 +8,7 @@ import pytest
 import elastoswim as es
 from elastoswim import constants as c
 from elastoswim.axial import axial_field
+from elastoswim.faxen import laplacian, second_derivative
 
 X0 = jnp.array([0.3, -0.2, 4.0])
 
@@ -48,6 +50,40 @@ def test_deformed_law_on_an_axisymmetric_quadratic_flow():
     x0 = jnp.array([0.0, 0.0, 1.5])
     for delta in (0.0, 0.1, -0.2):
         assert es.faxen_deformed(flow, x0, delta) == pytest.approx(1.5**2 + delta, rel=1e-14)
+
+
+def _spheroid_faxen(flow, x0, a, b, nodes=24):
+    """Axial velocity of a force-free prolate spheroid (semi-axes a along z, b) centred at x0 in an
+    axisymmetric flow: Faxen's law of the spheroid, a line integral over its focal segment,
+    ``U = (1/2c) int_-c^c [v_z + b^2 (c^2 - xi^2)/(4 c^2) Lap v_z](x0 + xi e_z) dxi``, ``c^2 = a^2 - b^2``
+    (Kim & Karrila 1991, Microhydrodynamics, ch. 3), by Gauss-Legendre quadrature."""
+    c = np.sqrt(a**2 - b**2)
+    xi, w = np.polynomial.legendre.leggauss(nodes)
+    lap = jax.vmap(lambda x: laplacian(lambda y: flow(y)[2:], x)[0])
+    points = x0 + c * xi[:, None] * np.array([0.0, 0.0, 1.0])
+    vz = jax.vmap(flow)(jnp.asarray(points))[:, 2]
+    integrand = np.asarray(vz) + b**2 * (1 - xi**2) / 4 * np.asarray(lap(jnp.asarray(points)))
+    return float(w @ integrand) / 2
+
+
+def test_deformed_law_is_the_spheroids_to_first_order_in_delta():
+    """r = 1 + delta P2 is, to O(delta), the prolate spheroid of semi-axes 1 + delta and 1 - delta/2: in a
+    rigid sphere's flow (every power of the distance, so every derivative counts) the law differs from the
+    spheroid's exact Faxen law at O(delta^2) (fitted slope 2); without its quartic term (delta/20) d_zz Lap v
+    it would differ at O(delta) (slope 1)."""
+    flow = lambda x: es.fluid_velocity_term(x, 1.0, 0)  # noqa: E731
+    x0 = jnp.array([0.0, 0.0, 2.5])
+    lap_z = lambda x: laplacian(lambda y: flow(y)[2:], x)[0]  # noqa: E731
+    quartic = float(second_derivative(lap_z, x0, jnp.array([0.0, 0.0, 1.0])))
+    deltas = np.geomspace(1e-3, 2e-2, 5)
+    with_term, without = [], []
+    for delta in deltas:
+        exact = _spheroid_faxen(flow, np.asarray(x0), 1 + delta, 1 - delta / 2)
+        law = float(es.faxen_deformed(flow, x0, delta))
+        with_term.append(abs(law - exact))
+        without.append(abs(law - float(c.FAXEN_P2_QUARTIC) * delta * quartic - exact))
+    assert np.polyfit(np.log(deltas), np.log(with_term), 1)[0] == pytest.approx(2.0, abs=0.1)
+    assert np.polyfit(np.log(deltas), np.log(without), 1)[0] == pytest.approx(1.0, abs=0.1)
 
 
 def test_paper_elastic_coefficient_carries_the_force_squared():

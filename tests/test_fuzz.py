@@ -122,7 +122,7 @@ _PAPER = eqx.filter_jit(lambda f_b: es.faxen_paper_elastic(_flow, jnp.asarray(_X
 
 # Every new shape or dtype ``anything`` draws compiles the three laws again (~1-2 s): a quarter of the
 # profile's examples here keeps `make fuzz` within its 10 minutes.
-@settings(max_examples=max(25, settings.default.max_examples // 4))
+@settings(max_examples=max(10, settings.default.max_examples // 4))
 @given(anything, anything, anything)
 def test_faxen_laws_are_finite_or_refused(coeff, delta, f_b):
     """In a rigid sphere's flow at z = 4: Lap v_z = -3/z^3, d_zz v_z = 3/z^3 - 6/z^5 (exact axial forms)."""

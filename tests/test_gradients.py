@@ -40,11 +40,11 @@ def assert_trees_close(a, b, rtol=1e-8):
 @pytest.mark.parametrize(
     "variant, actuation, forcing",
     [
-        ("paper", "force", "fourier"),
+        pytest.param("paper", "force", "fourier", marks=pytest.mark.slow),
         ("consistent", "force", "sinusoid"),
         ("consistent", "force", "fourier"),
         ("paper", "length", "sinusoid"),
-        ("consistent", "length", "sinusoid"),
+        pytest.param("consistent", "length", "sinusoid", marks=pytest.mark.slow),
     ],
 )
 def test_jax_grad_equals_reverse_mode_through_the_solver(variant, actuation, forcing):

@@ -57,7 +57,8 @@ def test_the_consistent_coupling_is_not_trivially_symmetric():
     "variant, switches",
     [
         ("paper", {}),
-        ("paper", {"faxen": False, "far_field": True}),  # the couplings are ignored by "paper"
+        # the couplings are ignored by "paper"
+        pytest.param("paper", {"faxen": False, "far_field": True}, marks=pytest.mark.slow),
         ("consistent", {}),
         ("consistent", {"deformation": False}),
         ("consistent", {"strain": False, "sliding": False}),

@@ -80,10 +80,10 @@ def test_rigid_tensions_solve_the_prescribed_rates():
     [
         ("paper", "force", 1),
         ("consistent", "force", 1),
-        ("consistent", "force", -1),
+        pytest.param("consistent", "force", -1, marks=pytest.mark.slow),
         ("consistent", "length", -1),
-        ("consistent", "length", 1),
-        ("calibrated", "length", 1),
+        pytest.param("consistent", "length", 1, marks=pytest.mark.slow),
+        pytest.param("calibrated", "length", 1, marks=pytest.mark.slow),
     ],
 )
 def test_the_two_sphere_scene_is_the_swimmer(variant, actuation, orientation):

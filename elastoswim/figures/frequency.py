@@ -64,9 +64,9 @@ def main(argv=None) -> None:
     ax.semilogx(
         fine, shape_gain(fine), "--", color="k", label=r"derived $G = 1/(1 + (\frac{3}{2}\nu\epsilon)^2)$"
     )
-    ax.set_ylabel(r"$\bar U / \bar U_{\mathrm{quasi\text{-}static}}$")
+    ax.set_ylabel(r"$\bar U$ / quasi-static $\bar U$")
     ax.set_title(rf"B's shape relaxes: $\epsilon = {EPS}$, fixed $L$")
-    deviation.set_ylabel(r"$(\bar U / \bar U_{\mathrm{quasi\text{-}static}}) / G - 1$")
+    deviation.set_ylabel(r"($\bar U$ / quasi-static $\bar U$) / $G$ $-$ 1")
     deviation.set_title("beyond the leading order: higher powers of 1/L and eps stay quasi-static")
     for axis in (ax, deviation):
         axis.set_xlabel(r"$\nu\epsilon$")
