@@ -75,7 +75,7 @@ def test_calibrated_matches_the_full_solution_where_it_was_fitted():
 
 def test_cross_validation_beats_the_consistent_model_inside_the_range():
     """Each interior separation left out of the fit: the calibrated Ubar there is within 3e-4 (measured
-    <= 9.6e-5, at L = 4), better than the consistent variant's worst at that L (2.8e-3 at L = 4); at the
+    <= 9.6e-5, at L = 4), better than the consistent variant's worst at that L (1.1e-2 at L = 4); at the
     ends of the fitted range it extrapolates."""
     L, relative = calibration.cross_validation(eps=(0.05, 0.1, 0.2))
     model = velocity_monomials(CONSISTENT)
@@ -209,7 +209,7 @@ def test_the_calibrated_tables_are_the_consistent_ones_plus_the_fit():
 
 
 def test_choose_method_recommends_calibrated_where_the_asymptotics_fail():
-    """At L = 4 the consistent variant's measured error (2.5e-3) exceeds tol = 1e-3: the warning says the
+    """At L = 4 the consistent variant's measured error (1.1e-2) exceeds tol = 1e-3: the warning says the
     calibrated variant meets it; chosen for the calibrated variant, its model error is the cross-validated
     one, and inf outside the fitted range (the stroke reaching below it)."""
     config = es.SwimmerConfig(variant="consistent", actuation="length")

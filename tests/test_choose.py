@@ -116,8 +116,8 @@ def test_model_errors_name_what_the_estimate_leaves_out():
     near = es.SwimmerParams(0.1, 4.0, es.Sinusoid(10.0))
     with pytest.warns(es.ModelWarning, match=r"first reflection error \(~3\.\de-02\).* exceeds tol"):
         choice = choose_method(near, 1e-3, config)
-    # the full solution's table reaches L = 4: the model's measured error there (2.7e-3) comes with it
-    assert 1e-3 < choice.model_errors["full order"] < 1e-2
+    # the full solution's table reaches L = 4: the model's measured error there (1.1e-2) comes with it
+    assert 1e-3 < choice.model_errors["full order"] < 3e-2
     np.testing.assert_allclose(
         choice.model_errors["first reflection"], float(ts.first_reflection_error(3.6)), rtol=1e-6
     )

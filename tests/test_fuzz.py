@@ -125,12 +125,13 @@ _PAPER = eqx.filter_jit(lambda f_b: es.faxen_paper_elastic(_flow, jnp.asarray(_X
 @settings(max_examples=max(10, settings.default.max_examples // 4))
 @given(anything, anything, anything)
 def test_faxen_laws_are_finite_or_refused(coeff, delta, f_b):
-    """In a rigid sphere's flow at z = 4: Lap v_z = -3/z^3, d_zz v_z = 3/z^3 - 6/z^5 (exact axial forms)."""
+    """In a rigid sphere's flow at z = 4: Lap v_z = -3/z^3, d_zz v_z = 3/z^3 - 6/z^5, d_zz Lap v_z = -36/z^5
+    (exact axial forms)."""
     z = _X0[2]
-    v, lap, dzz = 3 / (2 * z) - 1 / (2 * z**3), -3 / z**3, 3 / z**3 - 6 / z**5
+    v, lap, dzz, dzz_lap = 3 / (2 * z) - 1 / (2 * z**3), -3 / z**3, 3 / z**3 - 6 / z**5, -36 / z**5
     for fn, x, expected in (
         (_FAXEN, coeff, lambda c: v + c * lap),
-        (_DEFORMED, delta, lambda d: v + (1 - d) * lap / 6 + d * dzz / 2),
+        (_DEFORMED, delta, lambda d: v + (1 - d) * lap / 6 + d * dzz / 2 + d * dzz_lap / 20),
         (_PAPER, f_b, lambda f: v + (1 / 6 + 31 / 228 * 0.01 * f**2) * lap),
     ):
         value = finite_or_refused(lambda: fn(x))
