@@ -12,8 +12,10 @@ with ``a, b`` the powers of ``df_A/dt``, ``df_B/dt``.
 Today's consistent model (docs/physics.md sections 2.2, 2.5) couples a rigid A to an elastic B. With both
 elastic, every term of that model exists for each ordered pair (receiver X, source Y), and new terms
 appear where an elastic receiver meets an elastic source's fields. Each term is built from two *sphere
-records* (``SphereRecord``: what one material must carry) and the axial data of the source's flows at the
-receiver (``v_z``, ``Lap v_z`` on the axis, exact Laurent polynomials: ``elastoswim.axial``).
+records* (``SphereRecord``: what one material must carry, ``elastoswim.materials.Material``) and the axial
+data of the source's flows at the receiver (``v_z``, ``Lap v_z`` on the axis, exact Laurent polynomials:
+``elastoswim.axial``). The builder of the tables is the package's (``elastoswim.pair_tables``, which the
+scenes use); this script keeps the sympy derivations of the records' laws, the identities and Ubar.
 
 ## The record of one sphere
 
@@ -41,7 +43,7 @@ receiver (``v_z``, ``Lap v_z`` on the axis, exact Laurent polynomials: ``elastos
 - ``curvature_sliding``: the same displacement in an ambient flow's curvature: ``u_theta/sin =
   -(1/6) eps Lap v_z`` on the surface (derived: ``deformation_law``), a squirmer when the curvature changes.
 
-A rigid sphere's record is the zero of every material entry (``RIGID``); the fluid's entries
+A rigid sphere's record is the zero of every material entry (``RIGID = Rigid()``); the fluid's entries
 (``shape_faxen``, ``stresslet``) are the same for both.
 
 ## The terms, receiver X from source Y (``c = sign(z_X - z_Y)``)
@@ -107,7 +109,7 @@ the consistent model does not carry.
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from fractions import Fraction as Fr
 from pathlib import Path
 
@@ -115,265 +117,24 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from elastoswim import constants as K
-from elastoswim._poly import Poly
-from elastoswim.axial import axial_of
-
-Key = tuple[int, int, int, int, int]  # (nA, nB, a, b, m)
-Table = dict[Key, Fr]
-
-
-# ----------------------------------------------------------------------------- the sphere record
-
-
-@dataclass(frozen=True)
-class SphereRecord:
-    """What one sphere's material contributes to the first reflection (module docstring)."""
-
-    kind: str
-    mobility: tuple[tuple[int, Fr], ...] = ()  # (n, mu_n): U = f (1 + sum mu_n (eps f)^n)
-    shapes: tuple[tuple[int, tuple[tuple[int, Fr], ...]], ...] = ()  # (n, ((l, a_l), ...)) per (eps f)^n
-    strain_shape: Fr = Fr(0)  # delta_2 per eps dv_z/dz
-    cubic_shape: Fr = Fr(0)  # delta_2 per eps d(Lap v_z)/dz
-    shape_faxen: tuple[Fr, Fr, Fr] = (K.FAXEN_P2_LAPLACIAN, K.FAXEN_P2_AXIAL, K.FAXEN_P2_QUARTIC)
-    stresslet: tuple[Fr, Fr] = (Fr(-5, 4), K.STRAINED_STRESSLET_P2)  # (K_0, K_2)
-    strain_response: tuple[tuple[int, Fr], ...] = ()  # (n, gamma_n): U += gamma_n (eps f)^n E
-    sliding: Fr = Fr(0)  # u_theta/sin on r = 1 per eps f
-    curvature_sliding: Fr = Fr(0)  # u_theta/sin on r = 1 per eps Lap v_z
-
-    def shape(self, n: int) -> dict[int, Fr]:
-        return dict(dict(self.shapes).get(n, ()))
-
-
-RIGID = SphereRecord("rigid")
-NEO_HOOKEAN = SphereRecord(
-    "neo-Hookean",
-    mobility=((2, K.CONSISTENT.velocity2),),
-    shapes=tuple((n, tuple(sorted(K.CONSISTENT.shape[n].legendre().items()))) for n in (2, 3)),
-    strain_shape=Fr(5, 2),
-    cubic_shape=Fr(15, 76),
-    strain_response=((3, K.STRAIN_RESPONSE3),),
-    sliding=K.CONSISTENT.solid[1][1].at_r(1).terms.get((0, 0), Fr(0)),
-    curvature_sliding=-Fr(1, 6),
+from elastoswim.materials import Material, NeoHookean, Rigid
+from elastoswim.pair_tables import (  # noqa: F401 (the builder lives in the package; re-exported)
+    Key,
+    Pair,
+    Table,
+    deformation_by_rigid,
+    leading,
+    reflected_shape,
+    shapes,
+    velocity_tables,
 )
 
+# ----------------------------------------------------------------------------- the sphere records
 
-# ----------------------------------------------------------------------------- series in (eps, f, L)
-
-
-def _add(*tables: Table) -> Table:
-    out: Table = {}
-    for table in tables:
-        for key, c in table.items():
-            out[key] = out.get(key, 0) + c
-    return {key: c for key, c in out.items() if c}
-
-
-def _mul(order: int, *tables: Table) -> Table:
-    """The product, truncated at ``nA + nB <= order``."""
-    out: Table = {(0, 0, 0, 0, 0): Fr(1)}
-    for table in tables:
-        step: Table = {}
-        for k1, c1 in out.items():
-            for k2, c2 in table.items():
-                key = tuple(i + j for i, j in zip(k1, k2, strict=True))
-                if key[0] + key[1] <= order:
-                    step[key] = step.get(key, 0) + c1 * c2
-        out = {key: c for key, c in step.items() if c}
-    return out
-
-
-def _scale(table: Table, c) -> Table:
-    return {key: c * v for key, v in table.items() if c * v}
-
-
-def _mono(sphere: int, eps: int = 0, force: int = 0, c=1) -> Table:
-    """``c eps_X^eps f_X^force`` for sphere index X (0 = A, 1 = B)."""
-    key = [0, 0, 0, 0, 0]
-    key[sphere] += eps
-    key[2 + sphere] += force
-    return {tuple(key): Fr(c)}
-
-
-def _in_l(poly: Poly) -> Table:
-    """A Laurent polynomial in r = L as a table."""
-    return {(0, 0, 0, 0, m): c for m, c in poly.laurent().items() if c}
-
-
-def leading(table: Table) -> Table:
-    """The slowest power of L of each (eps, f) monomial."""
-    top: dict[tuple, int] = {}
-    for key in table:
-        top[key[:4]] = max(key[4], top.get(key[:4], key[4]))
-    return {key: c for key, c in table.items() if key[4] == top[key[:4]]}
-
-
-@dataclass(frozen=True)
-class Jet:
-    """Axial data of a flow at the receiver, each a table: ``v_z``, ``d_z v_z``, ``d_zz v_z``, ``Lap v_z``,
-    ``d_z Lap v_z``, ``d_zz Lap v_z``."""
-
-    value: Table
-    dz: Table
-    dzz: Table
-    lap: Table
-    dz_lap: Table
-    dzz_lap: Table
-
-
-def jet(coefficient: Table, radial: Poly, polar: Poly, side: int, order: int) -> Jet:
-    """The flow ``coefficient x (radial, polar/sin)`` of a sphere at the origin, at ``z = side L``: on the
-    axis ``d/dz = side d/dL``."""
-    axial = axial_of(radial, polar, side)
-    v, lap = axial.value, axial.laplacian
-    parts = (v, side * v.derivative(), v.derivative().derivative())
-    parts += (lap, side * lap.derivative(), lap.derivative().derivative())
-    return Jet(*(_mul(order, coefficient, _in_l(p)) for p in parts))
-
-
-# ----------------------------------------------------------------------------- the tables
-
-
-@dataclass(frozen=True)
-class Pair:
-    """Two spheres, the orientation ``s`` (``z_B = z_A + s L``), the order in eps (``nA + nB``) and whether to
-    add the three terms the one-elastic model omits (module docstring)."""
-
-    a: SphereRecord = RIGID
-    b: SphereRecord = NEO_HOOKEAN
-    order: int = 3
-    orientation: int = 1
-    completed: bool = False
-
-    def record(self, x: int) -> SphereRecord:
-        return (self.a, self.b)[x]
-
-    def side(self, x: int) -> int:
-        """``sign(z_X - z_other)``."""
-        return self.orientation if x == 1 else -self.orientation
-
-
-def _own_flows(pair: Pair, y: int, delta: Table):
-    """Y's force flows: ``[(name, coefficient, v_r, v_theta/sin)]``."""
-    rec, order = pair.record(y), pair.order
-    flows = [("rigid", _mono(y, 0, 1), K.RIGID_VR, K.RIGID_VTH)]
-    for n in (2, 3):
-        if n <= order and rec.shape(n):
-            radial = sum((a * K.SHAPE_MODES[l].velocity_r for l, a in rec.shape(n).items()), Poly())
-            polar = sum((a * K.SHAPE_MODES[l].velocity_theta for l, a in rec.shape(n).items()), Poly())
-            flows.append((f"order {n}", _mono(y, n, n + 1), radial, polar))
-    if delta:
-        mode = K.SHAPE_MODES[2]
-        flows.append(("P2 mode", _mul(order, _mono(y, 0, 1), delta), mode.velocity_r, mode.velocity_theta))
-    return flows
-
-
-def _jets(pair: Pair, x: int, deltas) -> dict[str, Jet]:
-    """Y's force flows at X, by name."""
-    y = 1 - x
-    return {
-        name: jet(c, radial, polar, pair.side(x), pair.order)
-        for name, c, radial, polar in _own_flows(pair, y, deltas[y])
-    }
-
-
-def _deformation(pair: Pair, x: int, jets: dict[str, Jet]) -> Table:
-    """X's P2 shape from Y's flows (``deformation_law``) plus its own flow reflected by Y (leading)."""
-    rec, order = pair.record(x), pair.order
-    eps = _mono(x, 1)
-    delta: Table = {}
-    for j in jets.values():
-        law = _add(_scale(j.dz, rec.strain_shape), _scale(j.dz_lap, rec.cubic_shape))
-        delta = _add(delta, _mul(order, eps, law))
-    if rec.strain_shape:
-        delta = _add(delta, _reflected(pair, x))
-    return delta
-
-
-def _strain_of_rigid(pair: Pair, x: int) -> Table:
-    """``E_zz`` of Y's rigid flow at X (per f_Y: the table carries it)."""
-    return jet(_mono(1 - x, 0, 1), K.RIGID_VR, K.RIGID_VTH, pair.side(x), pair.order).dz
-
-
-def _reflected(pair: Pair, x: int) -> Table:
-    """X's own rigid flow strains Y, whose stresslet ``K_0 E`` strains X back: ``-4 K_0 E / L^3``, leading."""
-    y = 1 - x
-    K0 = pair.record(y).stresslet[0]
-    strain = leading(_strain_of_rigid(pair, y))  # X's strain at Y, per f_X
-    back = _mul(pair.order, strain, {(0, 0, 0, 0, -3): -4 * K0})
-    return _mul(pair.order, _mono(x, 1), _scale(back, pair.record(x).strain_shape))
-
-
-def shapes(pair: Pair) -> tuple[Table, Table]:
-    """Both spheres' interaction shapes ``delta_2``, each driven by the other's flows including the
-    other's P2-mode flow: iterated until the truncation in eps closes."""
-    deltas: tuple[Table, Table] = ({}, {})
-    for _ in range(pair.order + 2):
-        new = tuple(_deformation(pair, x, _jets(pair, x, deltas)) for x in (0, 1))
-        if new == deltas:
-            break
-        deltas = new
-    return deltas
-
-
-def velocity_tables(pair: Pair) -> tuple[tuple[Table, Table], tuple[Table, Table]]:
-    """``((U_A, U_B), (rates_A, rates_B))``: every term of the module docstring."""
-    order = pair.order
-    deltas = shapes(pair)
-    velocities, rates = [], []
-    for x in (0, 1):
-        y, rec, other = 1 - x, pair.record(x), pair.record(1 - x)
-        jets = _jets(pair, x, deltas)
-        u = _add(_mono(x, 0, 1), *(_mono(x, n, n + 1, mu) for n, mu in rec.mobility if n <= order))
-        for j in jets.values():  # 2. Faxen's law
-            u = _add(u, j.value, _scale(j.lap, K.FAXEN_SPHERE))
-        delta_self = {}
-        if order >= 2 and rec.shape(2).get(2):
-            delta_self = _mono(x, 2, 2, rec.shape(2)[2])
-        shape = _add(deltas[x], delta_self)
-        lap_c, axial_c, quartic_c = rec.shape_faxen
-        for j in jets.values():  # 4. the Faxen law of X's P2 shape
-            law = _add(_scale(j.lap, lap_c), _scale(j.dzz, axial_c), _scale(j.dzz_lap, quartic_c))
-            u = _add(u, _mul(order, shape, law))
-        u = _add(u, _mul(order, _mono(x, 0, 1), _scale(deltas[x], K.SHAPE_MODES[2].translation)))  # 3.
-        for n, gamma in rec.strain_response:  # 5.
-            for j in jets.values():
-                u = _add(u, _mul(order, _mono(x, n, n, gamma), j.dz))
-        # Y's stresslet in X's strain, changed by Y's P2 shape from X's rigid flow (leading powers only).
-        strain_at_y = leading(_strain_of_rigid(pair, y))
-        shape_y = leading(_deformation_by_rigid(pair, y))
-        seen = _mul(order, shape_y, strain_at_y, {(0, 0, 0, 0, -2): 2 * pair.side(x) * other.stresslet[1]})
-        u = _add(u, seen)
-        velocities.append(u)
-        rates.append(_rates(pair, x))
-    return (velocities[0], velocities[1]), (rates[0], rates[1])
-
-
-def _deformation_by_rigid(pair: Pair, x: int) -> Table:
-    """X's P2 shape from Y's rigid flow alone (``AMBIENT_SHAPE2`` for an elastic B behind a rigid A)."""
-    rec = pair.record(x)
-    j = jet(_mono(1 - x, 0, 1), K.RIGID_VR, K.RIGID_VTH, pair.side(x), pair.order)
-    law = _add(_scale(j.dz, rec.strain_shape), _scale(j.dz_lap, rec.cubic_shape))
-    return _mul(pair.order, _mono(x, 1), law)
-
-
-def _rates(pair: Pair, x: int) -> Table:
-    """X's velocity linear in the rates (keys with the powers of ``df_A/dt``, ``df_B/dt``), O(eps)."""
-    y, rec, other, order = 1 - x, pair.record(x), pair.record(1 - x), pair.order
-    if order < 1:
-        return {}
-    translation = K.SQUIRMER_TRANSLATION
-    out = _mono(x, 1, 1, translation * rec.sliding)  # its own sliding surface
-    squirmer = jet(_mono(y, 1, 1, other.sliding), K.SQUIRMER_VR, K.SQUIRMER_VTH, pair.side(x), order)
-    out = _add(out, squirmer.value, _scale(squirmer.lap, K.FAXEN_SPHERE))  # Y's squirmer at X
-    if pair.completed:
-        # X's surface slides in Y's flow curvature: a squirmer of B1 = curvature_sliding eps d(Lap v_z)/dt.
-        curvature = jet(_mono(y, 0, 1), K.RIGID_VR, K.RIGID_VTH, pair.side(x), order).lap
-        out = _add(out, _mul(order, _mono(x, 1, 0, translation * rec.curvature_sliding), curvature))
-        # Y's P2 shape from X's strain changes in time: its surface moves at d(delta_Y)/dt (-x/2, -y/2, z),
-        # whose far field is -K_0 d(delta_Y)/dt (3 C^2 - 1)/r^2; at X v_z = -2 K_0 side d(delta_Y)/dt / L^2.
-        breathing = leading(_deformation_by_rigid(pair, y))
-        out = _add(out, _mul(order, breathing, {(0, 0, 0, 0, -2): -2 * other.stresslet[0] * pair.side(x)}))
-    return out
+# What one sphere's material contributes (the module docstring): ``elastoswim.materials``.
+SphereRecord = Material
+RIGID = Rigid()
+NEO_HOOKEAN = NeoHookean()
 
 
 # ----------------------------------------------------------------------------- identities and Ubar

@@ -189,6 +189,20 @@ VARIANTS = {c.name: c for c in (PAPER, CONSISTENT)}
 # ``r = 1 + delta_2 P2 + ...`` with ``delta_2 = eps f_A sum_m c_m L^m`` (force-free part; the P3, P4
 # parts start at L^-3, L^-4 and are neglected). docs/physics.md section 2.2: -(15/4)/L^2 + (105/19)/L^4.
 AMBIENT_SHAPE2 = {-2: -Fr(15, 4), -4: Fr(105, 19)}
+# The O(eps) P2 shape of the elastic sphere in any ambient Stokes flow regular at its centre, exactly:
+# ``delta_2 = eps [STRAIN_SHAPE2 dv_z/dz + CUBIC_SHAPE2 d(Lap v_z)/dz]`` at its centre (the l = 2 content of a
+# regular axisymmetric flow is the pure strain and Lamb's cubic flow of the pressure r^2 P2 only; derived by
+# derivation/two_elastic.py, ``deformation_law``). In pure strain the traction 5 E n gives the homogeneous
+# response u = (5 eps/2) E x (docs/physics.md section 2.2); in A's rigid flow the two give AMBIENT_SHAPE2.
+STRAIN_SHAPE2 = Fr(5, 2)
+CUBIC_SHAPE2 = Fr(15, 76)
+# The elastic sphere's O(eps) surface sliding in an ambient flow's curvature: ``u_theta/sin = CURVATURE_SLIDING
+# eps Lap v_z`` on r = 1, uniform, with no radial shape (derivation/two_elastic.py, ``deformation_law``).
+CURVATURE_SLIDING = -Fr(1, 6)
+# A force-free rigid sphere held in the pure strain E: ``r^2 v_r -> STRESSLET_SPHERE E (3 C^2 - 1)`` (the
+# far field of the disturbance ``-(5/2) x (x . E x)/r^5`` of a unit sphere in a pure strain; the rigid part of
+# the law of STRAINED_STRESSLET_P2 below).
+STRESSLET_SPHERE = -Fr(5, 4)
 # A force-free body ``r = 1 + a P_n`` in the pure strain ``E_zz (-x/2, -y/2, z)`` translates at
 # ``G_n a E_zz`` (docs/physics.md section 2.2: G_1 = 1, G_3 = -3/7); reciprocal to the stresslet of the mode.
 STRAIN_TRANSLATION = {1: Fr(1), 2: Fr(0), 3: -Fr(3, 7)}

@@ -71,7 +71,7 @@ def test_a_rigid_a_is_todays_consistent_model_term_by_term(s):
 
 
 @pytest.mark.parametrize(
-    "pair", PAIRS, ids=lambda p: f"{p.a.kind}-{p.b.kind}-s{p.orientation}{'-completed' * p.completed}"
+    "pair", PAIRS, ids=lambda p: f"{p.a.name}-{p.b.name}-s{p.orientation}{'-completed' * p.completed}"
 )
 def test_exchange_and_mirror_symmetry(pair):
     """Swapping the spheres and mirroring the scene maps U_A to U_B, ``U_B(eA, eB, fA, fB) =
@@ -124,8 +124,8 @@ def test_the_deformation_law_gives_the_stored_shapes():
     for s in (1, -1):
         pair = te.Pair(RIGID, ELASTIC, orientation=s)
         expected = {(0, 1, 1, 0, m): s * c for m, c in AMBIENT_SHAPE2.items()}
-        assert te._deformation_by_rigid(pair, 1) == expected
-        assert te._reflected(pair, 1) == {(0, 1, 0, 1, m): s * c for m, c in REFLECTED_SHAPE2.items()}
+        assert te.deformation_by_rigid(pair, 1) == expected
+        assert te.reflected_shape(pair, 1) == {(0, 1, 0, 1, m): s * c for m, c in REFLECTED_SHAPE2.items()}
         assert te.shapes(pair) == (
             {},
             {**expected, **{(0, 1, 0, 1, m): s * c for m, c in REFLECTED_SHAPE2.items()}},
