@@ -30,7 +30,7 @@ is chosen for as the swimmer (``scene.as_swimmer``); any other scene by its quad
 links: points doubled, ``SCENE_QUADRATURE_POINTS``) or the ODE's candidates above, at the top order, then
 the lowest order whose difference from the top order, added to the estimate, still meets tol. Its
 ``model_errors`` are the first reflection at the closest approach of any neighbours over one period of the
-chosen run, and the eps expansion at the elastic sphere's peak force.
+chosen run, and the eps expansion at the largest ``eps_i |f_i|`` of its elastic spheres (``scene.expansion_size``).
 
 What the estimate does not cover, because the reference is the model itself: its own modelling errors.
 ``MethodChoice.model_errors`` names them with their sizes where the package can measure them, and
@@ -76,7 +76,7 @@ from .scene import (
     Scene,
     SceneParams,
     as_swimmer,
-    elastic_peak,
+    expansion_size,
     is_swimmer,
     scene_mean_velocity,
     scene_methods,
@@ -378,7 +378,7 @@ def _choose_for_scene(params: SceneParams, tol: float, scene: Scene, relative: b
     changes, error, value, scale = tried[key]
     # the lowest order that still fits: its difference from the top order (same method and setting) added
     chosen_order, estimate = top, estimates[key]
-    if "elastic" in scene.spheres:  # a rigid scene's tables do not depend on the order
+    if scene.elastic:  # a rigid scene's tables do not depend on the order
         for k in range(top):
             lower = ubar(method, order=k, **changes)
             candidate = (error + abs(lower - value)) / scale
@@ -394,16 +394,16 @@ def _choose_for_scene(params: SceneParams, tol: float, scene: Scene, relative: b
 
 def _scene_model_errors(params: SceneParams, scene: Scene) -> dict:
     """A scene's own errors that the estimates leave out, relative: the first reflection at the closest
-    approach of any neighbours over the chosen run, and the eps expansion at the elastic sphere's peak
-    force (module docstring)."""
+    approach of any neighbours over the chosen run, and the eps expansion at the largest eps_i |f_i| of its
+    elastic spheres (module docstring)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ModelWarning)
         closest = float(
             jnp.min(simulate_scene(params, scene.replace(model=scene.model.replace(cycles=1))).lengths)
         )
     errors = {"first reflection": first_reflection_error_near(closest)}
-    if "elastic" in scene.spheres:
-        errors["eps expansion"] = (float(params.eps) * elastic_peak(params, scene)) ** (scene.model.order + 1)
+    if scene.elastic:
+        errors["eps expansion"] = expansion_size(params, scene) ** (scene.model.order + 1)
     return errors
 
 

@@ -55,6 +55,7 @@ from .constants import (
     STRAIN_RESPONSE3,
     STRAINED_STRESSLET_P2,
 )
+from .materials import NeoHookean, Rigid, as_material
 from .params import SwimmerConfig
 
 Monomials = dict[tuple[int, int, int], Fraction]
@@ -62,8 +63,10 @@ Monomials = dict[tuple[int, int, int], Fraction]
 # tables (``Monomials``) set ``f_A = f``, ``f_B = -f``, and a scene (``elastoswim.scene``) reads them as
 # one sphere's velocity from its own force and its neighbour's.
 PairMonomials = dict[tuple[int, int, int, int], Fraction]
-# The kinds of sphere a pair table knows: A of the swimmer is rigid, B elastic.
+# The names of the spheres the swimmer's pair tables know (``materials.as_material``): A of the swimmer is
+# rigid, B elastic; a scene's tables of any materials are ``pair_tables``'.
 SPHERE_KINDS = ("rigid", "elastic")
+SWIMMER_SPHERES = (Rigid(), NeoHookean())
 
 
 def add_terms(table: PairMonomials, n: int, powers: tuple[int, int], laurent: Poly, scale) -> None:
@@ -241,22 +244,40 @@ def _swap(table: PairMonomials) -> PairMonomials:
     return {(n, b, a, m): c for (n, a, b, m), c in table.items()}
 
 
-@cache
-def pair_monomials(config: SwimmerConfig, receiver: str, source: str, side: int):
-    """``(forces, rates)``: the velocity a sphere of kind ``receiver`` ("rigid" or "elastic") gets from a
-    sphere of kind ``source`` on the first reflection, ``side = sign(z_receiver - z_source)``, as
-    ``PairMonomials`` ``{(n, a, b, m): c}`` in (the receiver's, the source's) force, or in their rates
-    (sliding), and the centre distance d: the swimmer's couplings read for one ordered pair (a scene sums
-    them over pairs). Two elastic spheres are not derived (``ValueError``)."""
-    if receiver not in SPHERE_KINDS or source not in SPHERE_KINDS or side not in (1, -1):
+def _swimmer_sphere(sphere, where: str):
+    """The swimmer's record of ``sphere`` (a name of ``SPHERE_KINDS`` or one of ``SWIMMER_SPHERES``)."""
+    try:
+        material = as_material(sphere)
+    except ValueError:
+        material = None
+    if material not in SWIMMER_SPHERES:
         raise ValueError(
-            f"pair_monomials: kinds in {SPHERE_KINDS} and side +1 or -1, got {receiver, source, side}"
+            f"{where}: the swimmer's tables know {SPHERE_KINDS} (Rigid(), NeoHookean()), got {sphere!r}; "
+            "any other material's tables are elastoswim.pair_tables'"
         )
-    if (receiver, source) == ("elastic", "elastic"):
-        raise ValueError("the coupling of two elastic spheres is not derived (one elastic sphere per scene)")
-    if source == "rigid":  # as B in A's flow (B at +s from A); a rigid B keeps the order-0 coupling only
+    return material
+
+
+@cache
+def pair_monomials(config: SwimmerConfig, receiver, source, side: int):
+    """``(forces, rates)``: the velocity a sphere ``receiver`` ("rigid" or "elastic", or the records
+    ``Rigid()``, ``NeoHookean()``) gets from a sphere ``source`` on the first reflection,
+    ``side = sign(z_receiver - z_source)``, as ``PairMonomials`` ``{(n, a, b, m): c}`` in (the receiver's,
+    the source's) force, or in their rates (sliding), and the centre distance d: the swimmer's couplings
+    read for one ordered pair (n the power of its elastic sphere's eps). Two elastic spheres are not the
+    swimmer's (``ValueError``): their tables, each sphere with its own eps, are ``pair_tables``'."""
+    receiver = _swimmer_sphere(receiver, "pair_monomials")
+    source = _swimmer_sphere(source, "pair_monomials")
+    if side not in (1, -1):
+        raise ValueError(f"pair_monomials: side +1 or -1, got {side!r}")
+    if receiver.deformable and source.deformable:
+        raise ValueError(
+            "pair_monomials: the swimmer has one elastic sphere; two elastic spheres' tables (an eps each) "
+            "are elastoswim.pair_tables.pair_monomials"
+        )
+    if not source.deformable:  # as B in A's flow (B at +s from A); a rigid B keeps the order-0 coupling only
         part, swap, model = 1, True, config.replace(orientation=side)
-        if receiver == "rigid":
+        if not receiver.deformable:
             model = model.replace(order=0)
     else:  # as A in B's flow, A at -s from B
         part, swap, model = 0, False, config.replace(orientation=-side)
@@ -267,9 +288,10 @@ def pair_monomials(config: SwimmerConfig, receiver: str, source: str, side: int)
 
 
 @cache
-def self_monomials(config: SwimmerConfig, kind: str):
-    """``(forces, rates)``: an isolated sphere's velocity as ``PairMonomials`` in its own force (power a)."""
-    if kind == "rigid":
+def self_monomials(config: SwimmerConfig, kind):
+    """``(forces, rates)``: an isolated sphere's velocity as ``PairMonomials`` in its own force (power a);
+    ``kind`` as in ``pair_monomials``."""
+    if not _swimmer_sphere(kind, "self_monomials").deformable:
         return {(0, 1, 0, 0): Fraction(1)}, {}
     (forces, _), (rates, _) = _force_parts(config)[1], _rate_parts(config)[1]
     return _swap(forces), _swap(rates)

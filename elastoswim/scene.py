@@ -1,7 +1,9 @@
-"""Scenes: N unit spheres on the z axis, each rigid or elastic, joined by N - 1 links.
+"""Scenes: N unit spheres on the z axis, each of its own material, joined by N - 1 links.
 
-A ``Scene`` (static) says which spheres are elastic, what each link between neighbours is, and the model
-(``SwimmerConfig``: variant, order, couplings, solver); ``SceneParams`` (a pytree) holds the numbers.
+A ``Scene`` (static) says what each sphere is (a material record, ``elastoswim.materials``: ``Rigid()``,
+``NeoHookean()`` or one of your own; the names ``"rigid"`` and ``"elastic"`` are taken for the first two),
+what each link between neighbours is, and the model (``SwimmerConfig``: variant, order, couplings,
+solver); ``SceneParams`` (a pytree) holds the numbers, among them one eps per elastic sphere.
 Sphere i sits behind sphere i + 1; link i joins them with length ``L_i = z_{i+1} - z_i`` and tension
 ``t_i`` (force density in the swimmer's units: sphere i gets ``+t_i``, sphere i + 1 gets ``-t_i``, so a
 positive tension pulls the pair together). A link is one of
@@ -13,10 +15,12 @@ positive tension pulls the pair together). A link is one of
   swimmer's force density per unit length) and rest length ``l_i``.
 
 Each sphere's velocity is its isolated velocity plus the first reflection of every other sphere's flow,
-summed over the ordered pairs with the swimmer's coupling tables (``couplings.pair_monomials``): a rigid
-pair's is the Rotne-Prager mobility, ``3/(2d) - 1/d^3``; a rigid and an elastic sphere's is the
-two-sphere model's, each pair as if alone (docs/physics.md section 5). Variant "consistent" for any
-scene with at most one elastic sphere; variant "paper" only for its own two spheres (rigid and elastic).
+summed over the ordered pairs, each pair as if alone (docs/physics.md section 5), with the tables built
+from the two spheres' records (``pair_tables.pair_monomials``, exact in each sphere's eps): a rigid pair's
+is the Rotne-Prager mobility, ``3/(2d) - 1/d^3``; a rigid and an elastic sphere's is the two-sphere
+swimmer's model term by term; two elastic spheres add the cross terms of derivation/two_elastic.py.
+Variant "consistent" for any scene; variants "paper" and "calibrated" only for the swimmer's own two
+spheres (``Rigid()`` and ``NeoHookean()``), whose tables are the swimmer's (``couplings.pair_monomials``).
 """
 
 from __future__ import annotations
@@ -30,19 +34,29 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._validate import as_real, eps_failure, guard, is_concrete, readable, require_float64, warn_expansion
-from .couplings import SPHERE_KINDS, pair_monomials, self_monomials
+from . import couplings, pair_tables
+from ._validate import (
+    ModelError,
+    as_real,
+    eps_failure,
+    guard,
+    is_concrete,
+    readable,
+    require_float64,
+    warn_expansion,
+)
 from .cycle import mean_velocity
 from .dynamics import CONTACT_MESSAGE, _integrate, final_state, simulate
 from .forcing import AbstractForcing, Fourier, Negated, closest_approach, cycle_mean
+from .materials import Material, NeoHookean, Rigid, as_material
 from .methods import METHODS
 from .params import CONTACT, SwimmerConfig, SwimmerParams, length_failures, touches
 from .rigid_pair import warn_first_reflection
 
 LINK_KINDS = ("force", "length", "spring")
-# Newton steps for the tensions of length links, started from the no-interaction tensions: with an
-# elastic sphere the residual is a polynomial of degree <= 4 in them (six steps reach round-off, as for
-# the swimmer); with rigid spheres alone it is affine, solved at once (``_stroke_matrix``).
+# Newton steps for the tensions of length links, started from the no-interaction tensions: with elastic
+# spheres the residual is a polynomial of degree <= order + 1 <= 4 in them (six steps reach round-off, as
+# for the swimmer); with rigid spheres alone it is affine, solved at once (``_stroke_matrix``).
 NEWTON_STEPS = 6
 
 
@@ -51,23 +65,28 @@ class Scene:
     """A scene's structure (static, hashable).
 
     Attributes:
-        spheres: each sphere's kind, "rigid" or "elastic", from the rearmost (smallest z) forward.
+        spheres: each sphere's material (``elastoswim.materials.Material``: ``Rigid()``, ``NeoHookean()``, a
+            record of your own), from the rearmost (smallest z) forward; the names ``"rigid"`` and
+            ``"elastic"`` are accepted and stored as ``Rigid()`` and ``NeoHookean()``.
         links: each link's kind ("force", "length" or "spring"), link i joining spheres i and i + 1.
         model: the couplings and the ODE's settings (``SwimmerConfig``; its ``actuation`` and
             ``orientation`` are the scene's links and layout, so they keep their defaults).
     """
 
-    spheres: tuple[str, ...] = ("rigid", "elastic")
+    spheres: tuple[Material, ...] = ("rigid", "elastic")
     links: tuple[str, ...] = ("force",)
     model: SwimmerConfig = field(default_factory=lambda: SwimmerConfig(variant="consistent"))
 
     def __post_init__(self):
-        spheres, links, model = tuple(self.spheres), tuple(self.links), self.model
+        try:
+            spheres = tuple(as_material(sphere) for sphere in self.spheres)
+        except ValueError as error:
+            raise ValueError(f"Scene: {error}") from None
+        links, model = tuple(self.links), self.model
         object.__setattr__(self, "spheres", spheres)
         object.__setattr__(self, "links", links)
         checks = {
             "at least two spheres": len(spheres) >= 2,
-            f"every sphere one of {SPHERE_KINDS}": all(k in SPHERE_KINDS for k in spheres),
             f"one link per pair of neighbours (N - 1 = {len(spheres) - 1}), each one of {LINK_KINDS}": len(
                 links
             )
@@ -76,10 +95,6 @@ class Scene:
             "at least one active link ('force' or 'length'): springs alone do not move": any(
                 k != "spring" for k in links
             ),
-            "at most one elastic sphere (the coupling of two elastic spheres is not derived)": spheres.count(
-                "elastic"
-            )
-            <= 1,
             "model must be a SwimmerConfig": isinstance(model, SwimmerConfig),
         }
         for message, ok in checks.items():
@@ -108,6 +123,12 @@ class Scene:
     @property
     def size(self) -> int:
         return len(self.spheres)
+
+    @property
+    def elastic(self) -> tuple[int, ...]:
+        """The indices of the deformable spheres (``Material.deformable``), rear first: ``SceneParams.eps``
+        holds one eps for each, in this order."""
+        return tuple(i for i, sphere in enumerate(self.spheres) if sphere.deformable)
 
     def replace(self, **changes) -> Scene:
         return replace(self, **changes)
@@ -145,9 +166,11 @@ def arm_stroke(nu, amplitude, phase=0.0) -> Fourier:
 
 
 class SceneParams(eqx.Module):
-    """A scene's numbers: ``eps``; ``lengths`` (N - 1,), each link's length at t = 0 (centre to centre,
-    units of R0); ``drives``, one per link: an ``AbstractForcing`` for a force or length link (all of one
-    frequency), a ``Spring`` for a spring."""
+    """A scene's numbers: ``eps``, one per elastic sphere (``Scene.elastic``, rear first: shape (E,); a
+    scalar where the scene has at most one, as before; each sphere's ``eta_f U_ch / (G R0)``, finite and
+    >= 0); ``lengths`` (N - 1,), each link's length at t = 0 (centre to centre, units of R0); ``drives``,
+    one per link: an ``AbstractForcing`` for a force or length link (all of one frequency), a ``Spring``
+    for a spring."""
 
     eps: jax.Array
     lengths: jax.Array
@@ -170,10 +193,24 @@ class SceneParams(eqx.Module):
     def period(self):
         return self.forcings()[0].period
 
-    def failures(self):
+    def failures(self, scene: Scene | None = None):
+        """``(predicate, message)`` pairs, true where a number is outside the model's domain; with the
+        ``scene``, each elastic sphere's eps has its own, naming the sphere."""
         nus = [f.nu for f in self.forcings()]
+        elastic = () if scene is None else scene.elastic
+        if elastic:
+            per_sphere = sphere_eps(self.eps, scene)
+            eps = [
+                (
+                    ~((per_sphere[i] >= 0) & jnp.isfinite(per_sphere[i])),
+                    f"SceneParams.eps of sphere {i} ({scene.spheres[i].name}) must be finite and >= 0",
+                )
+                for i in elastic
+            ]
+        else:
+            eps = [eps_failure(self.eps)]
         return [
-            eps_failure(self.eps),
+            *eps,
             *length_failures(self.lengths, "every link length"),
             (
                 ~jnp.all(jnp.stack([jnp.all(nu == nus[0]) for nu in nus])),
@@ -197,32 +234,56 @@ def _check(params: SceneParams, scene: Scene, where: str, method: str = "ode", m
                 f"link {i} is a {kind!r} link: its drive must be a {wanted.__name__}, got {type(drive).__name__}"
             )
     require_float64(params.eps, params.lengths, *jax.tree.leaves(params.drives), where=where)
+    per_sphere = sphere_eps(params.eps, scene)
+    if is_concrete(per_sphere):  # eagerly, each elastic sphere's eps by name (traced: the guards do)
+        for i in scene.elastic:
+            value = float(per_sphere[i])
+            if not (np.isfinite(value) and value >= 0):
+                raise ModelError(
+                    f"{where}: SceneParams.eps of sphere {i} ({scene.spheres[i].name}) must be finite and "
+                    f">= 0, got {value}"
+                )
+
+
+def sphere_eps(eps, scene: Scene):
+    """(N,): each sphere's eps from ``SceneParams.eps`` (one per elastic sphere, ``Scene.elastic``, or a
+    scalar for a scene with at most one), 0 for the rigid ones; ``ValueError`` for the wrong number."""
+    eps, elastic = jnp.asarray(eps), scene.elastic
+    if not (eps.shape == (len(elastic),) or (eps.ndim == 0 and len(elastic) <= 1)):
+        names = ", ".join(f"{i} ({scene.spheres[i].name})" for i in elastic) or "none"
+        scalar = " (or a scalar)" if len(elastic) <= 1 else ""
+        raise ValueError(
+            f"SceneParams.eps: one eps per elastic sphere, shape ({len(elastic)},){scalar}; the scene's "
+            f"elastic spheres are {names}; got shape {eps.shape}"
+        )
+    return jnp.zeros(scene.size, eps.dtype).at[np.array(elastic, dtype=int)].set(eps)
 
 
 class _Table:
-    """A ``PairMonomials`` table for evaluation (static: host arrays): row j is the monomial
-    ``eps^n own^a other^b`` (``exponents`` (J, 3)) times a polynomial in 1/d, ``sum_k C[j, k] d^-k``
-    (``coefficients`` (J, K); every coupling decays, m <= 0)."""
+    """A pair table ``{(nR, nS, a, b, m): c}`` for evaluation (static: host arrays): row j is the monomial
+    ``eps_own^nR eps_other^nS own^a other^b`` (``exponents`` (J, 4)) times a polynomial in 1/d,
+    ``sum_k C[j, k] d^-k`` (``coefficients`` (J, K); every coupling decays, m <= 0)."""
 
     def __init__(self, table):
-        rows = sorted({key[:3] for key in table})
-        depth = 1 - min(key[3] for key in table)
-        assert max(key[3] for key in table) <= 0, "a coupling that grows with distance"
+        rows = sorted({key[:4] for key in table})
+        depth = 1 - min(key[4] for key in table)
+        assert max(key[4] for key in table) <= 0, "a coupling that grows with distance"
         self.exponents = np.array(rows, dtype=int)
         self.coefficients = np.zeros((len(rows), depth))
-        for (n, a, b, m), c in table.items():
-            self.coefficients[rows.index((n, a, b)), -m] += float(c)
+        for (n_own, n_other, a, b, m), c in table.items():
+            self.coefficients[rows.index((n_own, n_other, a, b)), -m] += float(c)
 
-    def __call__(self, own, other, inverse_distance, eps):
-        """``(P,)`` values at P pairs (``own``, ``other``, ``inverse_distance`` (P,); ``eps`` scalar)."""
-        n, a, b = (self.exponents[:, i] for i in range(3))
+    def __call__(self, own, other, inverse_distance, eps_own, eps_other):
+        """``(P,)`` values at P pairs (each argument (P,): the forces, 1/d and the two spheres' eps)."""
+        n_own, n_other, a, b = (self.exponents[:, i] for i in range(4))
         monomial = (
-            _powers(eps, n.max() + 1)[None, n]
+            _powers(eps_own, n_own.max() + 1)[:, n_own]
+            * _powers(eps_other, n_other.max() + 1)[:, n_other]
             * _powers(own, a.max() + 1)[:, a]
             * _powers(other, b.max() + 1)[:, b]
         )
         in_distance = _powers(inverse_distance, self.coefficients.shape[1]) @ jnp.asarray(
-            self.coefficients.T, eps.dtype
+            self.coefficients.T, inverse_distance.dtype
         )
         return jnp.sum(monomial * in_distance, axis=-1)
 
@@ -236,18 +297,49 @@ def _powers(x, count: int):
     return jnp.cumprod(factors, axis=-1)
 
 
+def _one_eps_to_two(table, receiver: Material, source: Material):
+    """The swimmer's per-pair table ``{(n, a, b, m): c}`` (n the power of its one elastic sphere's eps) as
+    ``{(nR, nS, a, b, m): c}``."""
+    return {
+        (n if receiver.deformable else 0, n if source.deformable else 0, a, b, m): c
+        for (n, a, b, m), c in table.items()
+    }
+
+
+@cache
+def pair_tables_of(model: SwimmerConfig, receiver: Material, source: Material, side: int):
+    """``(forces, rates)`` of one ordered pair, ``{(nR, nS, a, b, m): c}``: built from the two records in
+    variant "consistent" (``pair_tables.pair_monomials``); the swimmer's own tables in its other variants
+    (``couplings.pair_monomials``, for its two spheres only)."""
+    if model.variant == "consistent":
+        return pair_tables.pair_monomials(receiver, source, side, model)
+    tables = couplings.pair_monomials(model, receiver, source, side)
+    return tuple(_one_eps_to_two(table, receiver, source) for table in tables)
+
+
+@cache
+def self_tables_of(model: SwimmerConfig, material: Material):
+    """``(forces, rates)`` of an isolated sphere, ``{(n, 0, a, 0, 0): c}`` (as ``pair_tables_of``)."""
+    if model.variant == "consistent":
+        return pair_tables.self_monomials(material, model)
+    tables = couplings.self_monomials(model, material)
+    return tuple(_one_eps_to_two(table, material, Rigid()) for table in tables)
+
+
 @cache
 def _pair_groups(scene: Scene):
-    """``[(receivers, sources, forces, rates)]``: the ordered pairs grouped by (kinds, side), index arrays
-    beside their dense tables, so each group is evaluated at once over its pairs."""
+    """``[(receivers, sources, forces, rates)]``: the ordered pairs grouped by (materials, side), index
+    arrays beside their dense tables, so each group is evaluated at once over its pairs."""
     groups: dict = {}
-    for i, kind_i in enumerate(scene.spheres):
-        for j, kind_j in enumerate(scene.spheres):
+    for i, sphere_i in enumerate(scene.spheres):
+        for j, sphere_j in enumerate(scene.spheres):
             if i != j:
-                groups.setdefault((kind_i, kind_j, 1 if i > j else -1), []).append((i, j))
+                groups.setdefault((sphere_i, sphere_j, 1 if i > j else -1), []).append((i, j))
     out = []
-    for (receiver, source, side), pairs in sorted(groups.items()):
-        forces, rates = pair_monomials(scene.model, receiver, source, side)
+    for (receiver, source, side), pairs in sorted(
+        groups.items(), key=lambda g: (g[0][0].name, g[0][1].name, g[0][2])
+    ):
+        forces, rates = pair_tables_of(scene.model, receiver, source, side)
         index = np.array(pairs)
         out.append((index[:, 0], index[:, 1], _Table(forces), _Table(rates) if rates else None))
     return out
@@ -255,14 +347,18 @@ def _pair_groups(scene: Scene):
 
 @cache
 def _self_groups(scene: Scene):
-    """``[(members, forces, rates)]``: each kind's spheres beside its isolated-velocity tables."""
+    """``[(members, forces, rates)]``: each material's spheres beside its isolated-velocity tables."""
     out = []
-    for kind in SPHERE_KINDS:
-        members = np.array([i for i, k in enumerate(scene.spheres) if k == kind], dtype=int)
-        if members.size:
-            forces, rates = self_monomials(scene.model, kind)
-            out.append((members, _Table(forces), _Table(rates) if rates else None))
+    for material in dict.fromkeys(scene.spheres):
+        members = np.array([i for i, sphere in enumerate(scene.spheres) if sphere == material], dtype=int)
+        forces, rates = self_tables_of(scene.model, material)
+        out.append((members, _Table(forces), _Table(rates) if rates else None))
     return out
+
+
+def _has_rates(scene: Scene) -> bool:
+    """Whether any table of the scene has sliding terms (then the velocities need the tensions' rates)."""
+    return any(group[-1] is not None for group in (*_self_groups(scene), *_pair_groups(scene)))
 
 
 def sphere_forces(tensions):
@@ -277,23 +373,29 @@ def positions(lengths):
 
 
 def velocities(tensions, lengths, eps, scene: Scene, rates=None):
-    """(N,) axial velocities (units of U_ch) from the link tensions (N - 1,) and lengths (N - 1,), and
-    the tensions' time derivatives ``rates`` (sliding; None: zero)."""
-    tensions, lengths, eps = jnp.asarray(tensions), jnp.asarray(lengths), jnp.asarray(eps)
+    """(N,) axial velocities (units of U_ch) from the link tensions (N - 1,) and lengths (N - 1,), the
+    scene's ``eps`` (as ``SceneParams.eps``: one per elastic sphere) and the tensions' time derivatives
+    ``rates`` (sliding; None: zero)."""
+    return _velocities(jnp.asarray(tensions), jnp.asarray(lengths), sphere_eps(eps, scene), scene, rates)
+
+
+def _velocities(tensions, lengths, eps, scene: Scene, rates=None):
+    """``velocities`` with ``eps`` (N,), each sphere's (``sphere_eps``)."""
     forces, z = sphere_forces(tensions), positions(lengths)
     force_rates = None if rates is None else sphere_forces(rates)
     u = jnp.zeros_like(z)
     for members, table, rate_table in _self_groups(scene):
-        ones = jnp.ones(members.size, z.dtype)
-        value = table(forces[members], ones, ones, eps)
+        ones, own = jnp.ones(members.size, z.dtype), eps[members]
+        value = table(forces[members], ones, ones, own, ones)
         if force_rates is not None and rate_table is not None:
-            value = value + rate_table(force_rates[members], ones, ones, eps)
+            value = value + rate_table(force_rates[members], ones, ones, own, ones)
         u = u.at[members].add(value)
     for receivers, sources, table, rate_table in _pair_groups(scene):
         inverse = 1 / jnp.abs(z[receivers] - z[sources])
-        value = table(forces[receivers], forces[sources], inverse, eps)
+        own, other = eps[receivers], eps[sources]
+        value = table(forces[receivers], forces[sources], inverse, own, other)
         if force_rates is not None and rate_table is not None:
-            value = value + rate_table(force_rates[receivers], force_rates[sources], inverse, eps)
+            value = value + rate_table(force_rates[receivers], force_rates[sources], inverse, own, other)
         u = u.at[receivers].add(value)
     return u
 
@@ -325,13 +427,14 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
     if not solved.size:
         return known
     target = -2 * known[solved]
-    if "elastic" not in scene.spheres:  # affine in the tensions: one exact step, the Jacobian assembled
+    if not scene.elastic:  # affine in the tensions: one exact step, the Jacobian assembled
         rates = _stroke_matrix(lengths, params.eps, scene)
         step = jnp.linalg.solve(rates[np.ix_(solved, solved)], rates[solved] @ known - target)
         return known.at[solved].add(-step)
+    eps = sphere_eps(params.eps, scene)
 
     def residual(x):
-        u = velocities(known.at[solved].set(x), lengths, params.eps, scene)
+        u = _velocities(known.at[solved].set(x), lengths, eps, scene)
         return (u[solved + 1] - u[solved]) - target
 
     def newton(_, x):
@@ -343,18 +446,20 @@ def tensions(t, lengths, params: SceneParams, scene: Scene):
 def _stroke_matrix(lengths, eps, scene: Scene):
     """(N - 1, N - 1): the links' rates ``dL_i/dt`` per unit tension ``t_j``, for a scene of rigid spheres,
     whose velocities are linear in the forces: ``u = M F``, M (N, N) assembled pair by pair (O(N^2)
-    evaluations, where a Jacobian by autodiff costs one evaluation of every pair per link)."""
+    evaluations, where a Jacobian by autodiff costs one evaluation of every pair per link). ``eps`` is the
+    scene's (a rigid coupling has none: unused)."""
     z = positions(lengths)
     mobility = jnp.zeros((scene.size, scene.size), z.dtype)
     for members, table, _ in _self_groups(scene):
         ones = jnp.ones(members.size, z.dtype)
-        mobility = mobility.at[members, members].add(table(ones, ones, ones, eps))
+        mobility = mobility.at[members, members].add(table(ones, ones, ones, ones, ones))
     for receivers, sources, table, _ in _pair_groups(scene):
-        assert np.all(table.exponents[:, 1] + table.exponents[:, 2] == 1), "a rigid coupling is linear"
+        assert np.all(table.exponents[:, 2] + table.exponents[:, 3] == 1), "a rigid coupling is linear"
+        assert not np.any(table.exponents[:, :2]), "a rigid coupling has no eps"
         inverse = 1 / jnp.abs(z[receivers] - z[sources])
         ones, zeros = jnp.ones_like(inverse), jnp.zeros_like(inverse)
-        mobility = mobility.at[receivers, sources].add(table(zeros, ones, inverse, eps))
-        mobility = mobility.at[receivers, receivers].add(table(ones, zeros, inverse, eps))
+        mobility = mobility.at[receivers, sources].add(table(zeros, ones, inverse, ones, ones))
+        mobility = mobility.at[receivers, receivers].add(table(ones, zeros, inverse, ones, ones))
     links = np.eye(scene.size, scene.size - 1) - np.eye(scene.size, scene.size - 1, k=-1)  # F = D t
     return jnp.diff(mobility @ links, axis=0)
 
@@ -363,8 +468,7 @@ def _motion(params: SceneParams, scene: Scene):
     """``(u, t) = motion(time, state_lengths)``: the (N,) sphere velocities at that time, the sliding terms
     included, and the (N - 1,) link tensions; the lengths of the force and spring links are the state's
     (a length link's is prescribed)."""
-    eps = params.eps
-    sliding = scene.model.variant == "consistent" and scene.model.sliding and "elastic" in scene.spheres
+    eps, sliding = sphere_eps(params.eps, scene), _has_rates(scene)
 
     def tension_at(t, state_lengths):
         return tensions(t, _link_lengths(t, state_lengths, params, scene), params, scene)
@@ -372,14 +476,14 @@ def _motion(params: SceneParams, scene: Scene):
     def motion(t, state_lengths):
         lengths = _link_lengths(t, state_lengths, params, scene)
         link_tension = tension_at(t, state_lengths)
-        u = velocities(link_tension, lengths, eps, scene)
+        u = _velocities(link_tension, lengths, eps, scene)
         if sliding:
             # The tensions' rates along the motion without sliding (the swimmer's df/dt), then the
             # velocities with the sliding terms. The jvp's primal repeats the solve above, and XLA shares
             # it: jax.linearize (one solve, stored residuals) measured 4x slower per step and slower to
             # compile.
             link_tension, rates = jax.jvp(tension_at, (t, state_lengths), (jnp.ones_like(t), jnp.diff(u)))
-            u = velocities(link_tension, lengths, eps, scene, rates)
+            u = _velocities(link_tension, lengths, eps, scene, rates)
         return u, link_tension
 
     return motion
@@ -419,14 +523,14 @@ def _quadrature(params: SceneParams, scene: Scene):
     the velocities are functions of time alone and their cycle means trapezoidal quadratures over one
     period (``scene.model.quadrature_points``; spectral, the model's own values with no stroke
     approximation); contact is checked at each link's closest approach (``forcing.closest_approach``)."""
-    params = _validated(params)
+    params = _validated(params, scene)
     period, points, motion = params.period, scene.model.quadrature_points, _motion(params, scene)
 
     def means(t):
         u, link_tension = motion(t, params.lengths)
         return jnp.stack([jnp.mean(u), _power(u, link_tension)])
 
-    return guard(_length_contact(cycle_mean(means, period, points), params, scene), *params.failures())
+    return guard(_length_contact(cycle_mean(means, period, points), params, scene), *params.failures(scene))
 
 
 def _length_contact(value, params: SceneParams, scene: Scene):
@@ -452,14 +556,14 @@ def _link_closest(params: SceneParams, scene: Scene):
     )
 
 
-def _validated(params: SceneParams):
-    return eqx.tree_at(lambda p: p.lengths, params, guard(params.lengths, *params.failures()))
+def _validated(params: SceneParams, scene: Scene):
+    return eqx.tree_at(lambda p: p.lengths, params, guard(params.lengths, *params.failures(scene)))
 
 
 def is_swimmer(scene: Scene) -> bool:
-    """Whether the scene is the two-sphere swimmer: one rigid and one elastic sphere, joined by a force or
-    length link (``as_swimmer``)."""
-    return sorted(scene.spheres) == ["elastic", "rigid"]
+    """Whether the scene is the two-sphere swimmer: one ``Rigid()`` and one ``NeoHookean()`` sphere, joined
+    by a force or length link (``as_swimmer``)."""
+    return scene.size == 2 and set(scene.spheres) == {Rigid(), NeoHookean()}
 
 
 def as_swimmer(params: SceneParams, scene: Scene) -> tuple[SwimmerParams, SwimmerConfig]:
@@ -469,11 +573,12 @@ def as_swimmer(params: SceneParams, scene: Scene) -> tuple[SwimmerParams, Swimme
     swimmer's own programs on it, so a two-sphere scene and its swimmer agree bit for bit."""
     if not is_swimmer(scene):
         raise ValueError(f"as_swimmer: the scene is not one rigid and one elastic sphere: {scene.spheres}")
-    orientation = 1 if scene.spheres[0] == "rigid" else -1
+    orientation = 1 if scene.spheres[0] == Rigid() else -1
     # sphere 0 gets +t: A's force density is t when A is sphere 0, -t when it is sphere 1
     forcing = params.drives[0] if orientation == 1 else Negated(params.drives[0])
     config = scene.model.replace(actuation=scene.links[0], orientation=orientation)
-    return SwimmerParams(params.eps, params.lengths[0], forcing), config
+    eps = params.eps if params.eps.ndim == 0 else params.eps[0]  # its one elastic sphere's
+    return SwimmerParams(eps, params.lengths[0], forcing), config
 
 
 def scene_methods(scene: Scene) -> tuple[str, ...]:
@@ -516,29 +621,43 @@ def scene_mean_velocity(params: SceneParams, scene: Scene, method: str | None = 
     return ubar
 
 
+def elastic_peaks(params: SceneParams, scene: Scene) -> dict[int, float]:
+    """Each elastic sphere's peak force density (host values), ``{sphere index: peak}``: its links' peak
+    tensions summed (a spring's at its start)."""
+    peaks = {}
+    for e in scene.elastic:
+        peak = 0.0
+        for i in (e - 1, e):
+            if 0 <= i < len(scene.links):
+                drive = params.drives[i]
+                if isinstance(drive, Spring):
+                    peak += float(np.max(np.abs(drive.stiffness * (params.lengths[i] - drive.rest))))
+                else:
+                    peak += float(drive.peak())
+        peaks[e] = peak
+    return peaks
+
+
 def elastic_peak(params: SceneParams, scene: Scene) -> float:
-    """The elastic sphere's peak force density (host value): its links' peak tensions summed (a spring's
-    at its start); 0 without an elastic sphere."""
-    if "elastic" not in scene.spheres:
-        return 0.0
-    e, peak = scene.spheres.index("elastic"), 0.0
-    for i in (e - 1, e):
-        if 0 <= i < len(scene.links):
-            drive = params.drives[i]
-            if isinstance(drive, Spring):
-                peak += float(np.max(np.abs(drive.stiffness * (params.lengths[i] - drive.rest))))
-            else:
-                peak += float(drive.peak())
-    return peak
+    """The largest peak force density of an elastic sphere (host value; ``elastic_peaks``); 0 without an
+    elastic sphere."""
+    return max(elastic_peaks(params, scene).values(), default=0.0)
+
+
+def expansion_size(params: SceneParams, scene: Scene) -> float:
+    """The largest ``eps_i |f_i|`` of an elastic sphere (host value), each sphere's eps at its peak force:
+    the size of the eps expansion; 0 without an elastic sphere."""
+    eps = np.asarray(sphere_eps(params.eps, scene), dtype=np.float64)
+    return max((float(eps[e]) * peak for e, peak in elastic_peaks(params, scene).items()), default=0.0)
 
 
 def _warn(params: SceneParams, scene: Scene, where: str) -> None:
     """Eager calls only, after the result (an error is never preceded by a warning): the eps expansion at
-    the elastic sphere's peak force, and the first reflection between the closest neighbours."""
+    each elastic sphere's peak force, and the first reflection between the closest neighbours."""
     if not is_concrete(params):
         return
-    if "elastic" in scene.spheres:
-        warn_expansion(elastic_peak(params, scene), params.eps, scene.model.order, where)
+    if scene.elastic:
+        warn_expansion(expansion_size(params, scene), 1.0, scene.model.order, where)
     warn_first_reflection(
         np.asarray(_link_closest(params, scene)),
         where,
@@ -549,7 +668,7 @@ def _warn(params: SceneParams, scene: Scene, where: str) -> None:
 def _solve(params: SceneParams, scene: Scene, saveat=None, work: bool = False):
     """The validated ODE's states at ``saveat`` (``None``: the end state only), in units of the period
     (``Y = (centroid, L - L(0))/T``, then with ``work`` the links' work over T)."""
-    params = _validated(params)
+    params = _validated(params, scene)
     period = params.period
     problem = (
         _rhs(params, scene, work),
@@ -558,7 +677,7 @@ def _solve(params: SceneParams, scene: Scene, saveat=None, work: bool = False):
         scene.model,
     )
     ys = final_state(*problem) if saveat is None else _integrate(*problem, saveat)
-    return guard(_length_contact(ys, params, scene), *params.failures())
+    return guard(_length_contact(ys, params, scene), *params.failures(scene))
 
 
 @eqx.filter_jit
@@ -651,11 +770,14 @@ __all__ = [
     "arm_stroke",
     "as_swimmer",
     "elastic_peak",
+    "elastic_peaks",
     "exact_method",
+    "expansion_size",
     "is_swimmer",
     "scene_mean_velocity",
     "scene_means",
     "scene_methods",
     "simulate_scene",
+    "sphere_eps",
     "velocities",
 ]

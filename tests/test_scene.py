@@ -280,8 +280,11 @@ def test_reverse_gradients_match_finite_differences():
 
 
 def test_bad_scenes_and_parameters_raise():
-    with pytest.raises(ValueError, match="two elastic spheres"):
-        Scene(("elastic", "rigid", "elastic"), ("force", "force"))
+    soft_ends = Scene(("elastic", "rigid", "elastic"), ("force", "force"))  # two elastic spheres: an eps each
+    with pytest.raises(ValueError, match=r"one eps per elastic sphere, shape \(2,\).*0 \(neo-Hookean\), 2"):
+        scene_mean_velocity(SceneParams(0.1, [8.0, 8.0], [es.Sinusoid(), es.Sinusoid()]), soft_ends)
+    with pytest.raises(ValueError, match="sphere"):
+        Scene(("rigid", "soft"), ("force",))
     with pytest.raises(ValueError, match="one link per pair"):
         Scene(("rigid", "rigid", "rigid"), ("force",))
     with pytest.raises(ValueError, match="springs alone"):
