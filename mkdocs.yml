@@ -104,6 +104,7 @@ nav:
       - Choose a method: howto/choose-method.md
       - Run on several devices: howto/devices.md
       - Build a scene of N spheres: howto/scenes.md
+      - Add a new material: howto/new-material.md
   - API reference:
       - api/index.md
       - Parameters and configuration: api/params.md
@@ -119,6 +120,7 @@ nav:
       - Full-order table: api/full_order.md
       - Calibrated variant: api/calibrated.md
       - Scenes: api/scene.md
+      - Materials and pair tables: api/materials.md
       - Rigid pair: api/rigid_pair.md
       - Full-order solver: api/reference.md
       - Errors and warnings: api/errors.md

@@ -6,6 +6,7 @@ Elfring), in two variants: ``"paper"`` (as published, printed slips mended) and 
 """
 
 from . import constants as constants
+from . import materials as materials
 from . import rigid_pair as rigid_pair
 from ._validate import DriftWarning as DriftWarning
 from ._validate import ExpansionWarning as ExpansionWarning
@@ -49,6 +50,9 @@ from .forcing import Fourier as Fourier
 from .forcing import Negated as Negated
 from .forcing import Periodic as Periodic
 from .forcing import Sinusoid as Sinusoid
+from .materials import Material as Material
+from .materials import NeoHookean as NeoHookean
+from .materials import Rigid as Rigid
 from .methods import METHODS as METHODS
 from .params import SWIMMER_VARIANTS as SWIMMER_VARIANTS
 from .params import SwimmerConfig as SwimmerConfig
@@ -88,13 +92,16 @@ __all__ = [
     "Float64Required",
     "Fourier",
     "FrequencyWarning",
+    "Material",
     "MeanRates",
     "MethodChoice",
     "ModelError",
     "ModelWarning",
     "Negated",
+    "NeoHookean",
     "Periodic",
     "ResolutionWarning",
+    "Rigid",
     "Scene",
     "SceneMeans",
     "SceneParams",
@@ -121,6 +128,7 @@ __all__ = [
     "fluid_velocity_term",
     "grid_params",
     "laplacian",
+    "materials",
     "mean_rates",
     "mean_velocity",
     "mean_velocity_grad",
