@@ -4,8 +4,10 @@ Each sphere's axial velocity is an exact polynomial in eps, f and 1/L, stored as
 ``{(n, k, m): c}``, meaning ``sum c eps^n f^k L^m`` with ``f = f_A = -f_B``, built once per configuration
 from the stored fields (``axial``: each field and its Laplacian on the axis) and evaluated in the ODE's
 hot path as a few dozen multiply-adds. The tables are built with the two forces apart
-(``PairMonomials`` in ``f_A`` and ``f_B``) and read at ``f_B = -f_A``; a scene of N
-spheres (``elastoswim.scene``) reads the same tables one ordered pair at a time (``pair_monomials``).
+(``PairMonomials`` in ``f_A`` and ``f_B``) and read at ``f_B = -f_A``; ``pair_monomials`` reads them one
+ordered pair at a time. A scene of N spheres (``elastoswim.scene``) builds its pair tables from the
+spheres' material records, each sphere with its own eps (``elastoswim.pair_tables``: the same terms, exactly,
+where one sphere is rigid; ``tests/test_pair_tables.py``), and reads these in variant "paper" only.
 
 Variant "paper" is the paper's first reflection (section 3), exactly: ``U_A = f_A + F_A[v_B](x_A)`` with
 B's field of orders 0, 2, 3 and ``F_A = 1 + (1/6) Lap``; ``U_B = f_B (1 + U_2 eps^2 f_B^2) + F_B[v_A](x_B)``
@@ -60,8 +62,8 @@ from .params import SwimmerConfig
 
 Monomials = dict[tuple[int, int, int], Fraction]
 # ``{(n, a, b, m): c}``: ``sum c eps^n f_A^a f_B^b L^m``, the two spheres' forces apart; the swimmer's
-# tables (``Monomials``) set ``f_A = f``, ``f_B = -f``, and a scene (``elastoswim.scene``) reads them as
-# one sphere's velocity from its own force and its neighbour's.
+# tables (``Monomials``) set ``f_A = f``, ``f_B = -f``, and ``pair_monomials`` reads them as one sphere's
+# velocity from its own force and its neighbour's.
 PairMonomials = dict[tuple[int, int, int, int], Fraction]
 # The names of the spheres the swimmer's pair tables know (``materials.as_material``): A of the swimmer is
 # rigid, B elastic; a scene's tables of any materials are ``pair_tables``'.

@@ -1,9 +1,10 @@
 """The tables built from material records (``elastoswim.pair_tables``) are the swimmer's own, exactly.
 
 For every configuration a scene's pair tables have had (variant "consistent", every combination of the
-coupling switches, orders 0 to 3, both dynamics, both sides, every (receiver, source) of one rigid and one
-elastic sphere or two rigid ones), the builder's tables equal ``couplings.pair_monomials`` and
-``couplings.self_monomials`` term by term (Fractions equal); the rigid sphere's eps never appears.
+coupling switches and of far_field, which pair tables ignore, orders 0 to 3, both dynamics, both sides,
+every (receiver, source) of one rigid and one elastic sphere or two rigid ones), the builder's tables
+equal ``couplings.pair_monomials`` and ``couplings.self_monomials`` term by term (Fractions equal); the
+rigid sphere's eps never appears.
 """
 
 from fractions import Fraction
@@ -16,7 +17,7 @@ from elastoswim import couplings as cp
 from elastoswim import pair_tables as pt
 from elastoswim.materials import NeoHookean, Rigid, as_material
 
-SWITCHES = ("faxen", "deformation", "strain", "reflection", "sliding")
+SWITCHES = ("faxen", "deformation", "strain", "reflection", "sliding", "far_field")
 CONFIGS = [
     SwimmerConfig(
         variant="consistent", order=order, dynamics=dynamics, **dict(zip(SWITCHES, flags, strict=True))

@@ -67,7 +67,7 @@ def elastic_panel(ax, quick: bool) -> None:
     baseline = {phases: _three_sphere(0.0, phases, rigid) for phases, _, _ in strokes}  # no eps in it
     for spheres, colour in placements[:1] if quick else placements:  # --quick: each scene compiles anew
         scene = es.Scene(spheres, ("length", "length"), model)
-        where = "rear" if spheres[0] == "elastic" else "middle"
+        where = "rear" if scene.elastic == (0,) else "middle"
         for phases, style, name in strokes:
             elastic = jax.vmap(lambda e, phases=phases, scene=scene: _three_sphere(e, phases, scene))(eps)
             added = np.abs(np.asarray(elastic - baseline[phases]))
