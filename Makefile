@@ -9,7 +9,7 @@ OUT ?= out
 
 MIN_VENV := .venv-min
 
-.PHONY: lint test docs-examples test-all test-min fuzz reproduce reproduce-quick reference wheel-check derive docs constraints clean
+.PHONY: lint test docs-examples test-all test-min fuzz reproduce reproduce-quick reference reference-unsteady wheel-check derive docs constraints clean
 
 # Installs pinned to the versions CI runs with (constraints/ci.txt; `make constraints` regenerates it).
 $(STAMP): pyproject.toml constraints/ci.txt
@@ -65,6 +65,11 @@ reproduce-quick: $(STAMP)
 reference: $(STAMP)
 	$(BIN)/python -m elastoswim.reference.table
 	$(BIN)/python -m elastoswim.calibration
+
+# The nonlinear time-dependent table, Ubar against nu eps (elastoswim/reference/unsteady.json): about 10 h
+# on 2 free cores; interrupted, it continues with --resume.
+reference-unsteady: $(STAMP)
+	OMP_NUM_THREADS=1 $(BIN)/python -m elastoswim.reference.unsteady --resume
 
 # The wheel as a user gets it, in a fresh venv, run from outside the checkout (CI runs it).
 wheel-check:
