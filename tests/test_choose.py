@@ -97,6 +97,7 @@ def test_unreachable_tolerance_warns_and_bad_tol_raises():
         choose_method(p, 0.0)
 
 
+@pytest.mark.slow
 def test_constant_step_configurations_are_judged_with_adaptive_odes():
     """With constant steps rtol would not matter and U(r) - U(r/100) would vanish: the ODE candidates
     and the reference are adaptive whatever config.step says."""
@@ -134,6 +135,7 @@ def _scene_reference(params, scene):
     return float(es.scene_mean_velocity(params, tight))
 
 
+@pytest.mark.slow
 def test_the_swimmers_scene_is_chosen_for_as_the_swimmer():
     """The two-sphere scene gets the swimmer's own choice (its closed forms and quadratures), the config
     returned as the scene's."""
@@ -154,7 +156,7 @@ def test_the_swimmers_scene_is_chosen_for_as_the_swimmer():
     [
         pytest.param(("length", "length"), 1e-6, marks=pytest.mark.slow),
         (("length", "length"), 1e-9),
-        (("length", "spring"), 1e-6),
+        pytest.param(("length", "spring"), 1e-6, marks=pytest.mark.slow),
         pytest.param(("length", "spring"), 1e-9, marks=pytest.mark.slow),
     ],
 )

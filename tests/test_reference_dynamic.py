@@ -250,6 +250,7 @@ def test_pair_sliding_part_of_U_B_follows_tau_1(coarse_pair):
     assert np.all(np.abs(sliding / model - 1) < 0.02), sliding / model
 
 
+@slow
 def test_pair_eps_only_scales_time(coarse_pair):
     model, _ = coarse_pair
     omegas = np.array([0.5, 5.0]) / EPS

@@ -128,6 +128,7 @@ def test_one_eps_zero_is_the_swimmer():
         np.testing.assert_allclose(dumbbell(jnp.array(eps), 8.0, both), swimmer, rtol=1e-10)
 
 
+@pytest.mark.slow
 def test_a_three_sphere_scene_with_two_soft_ends():
     """(elastic, rigid, elastic) with equal arms in phase: a reciprocal stroke of rigid spheres, so only
     the two ends' eps make it swim: not at all when they are equal (the scene is its own mirror image),
