@@ -7,23 +7,10 @@ in every run the equations are checked instead by
 autodiff (tests/test_solid.py: Piola balance, det F = 1, Nanson traction, no-slip, centroid gauge).
 """
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
+from derivations import load
 
 pytest.importorskip("sympy")
-
-DERIVATION = Path(__file__).resolve().parents[1] / "derivation"
-
-
-def load(name):
-    sys.path.insert(0, str(DERIVATION))
-    spec = importlib.util.spec_from_file_location(name, DERIVATION / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_shape_mode_fields_are_regenerated():

@@ -6,28 +6,14 @@ The tables are exact rational arithmetic (a few seconds); the sympy derivation o
 every run (~15 s), that of the deformation law is slow (~40 s more).
 """
 
-import importlib.util
-import sys
 from fractions import Fraction
-from pathlib import Path
 
 import pytest
+from derivations import load
 
 from elastoswim import SwimmerConfig
 from elastoswim import couplings as cp
 from elastoswim.constants import AMBIENT_SHAPE2, REFLECTED_SHAPE2, SWIM_A3, SWIM_C1
-
-DERIVATION = Path(__file__).resolve().parents[1] / "derivation"
-
-
-def load(name):
-    sys.path.insert(0, str(DERIVATION))
-    spec = importlib.util.spec_from_file_location(name, DERIVATION / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module  # dataclasses look their module up while it executes
-    spec.loader.exec_module(module)
-    return module
-
 
 te = load("two_elastic")
 RIGID, ELASTIC = te.RIGID, te.NEO_HOOKEAN

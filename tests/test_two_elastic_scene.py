@@ -4,32 +4,17 @@ closed-form law at large L, not at all when its spheres are alike, the other way
 swapped, and as today's rigid-elastic swimmer when one eps is zero; a three-sphere scene with two soft
 ends runs under jit, vmap and grad; bad eps are refused by name."""
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from derivations import load
 
 import elastoswim as es
 from elastoswim import scene as scene_module
 from elastoswim.materials import NeoHookean
 from elastoswim.scene import Scene, SceneParams, arm_stroke, scene_mean_velocity
-
-DERIVATION = Path(__file__).resolve().parents[1] / "derivation"
-
-
-def load(name):
-    sys.path.insert(0, str(DERIVATION))
-    spec = importlib.util.spec_from_file_location(name, DERIVATION / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module  # dataclasses look their module up while it executes
-    spec.loader.exec_module(module)
-    return module
-
 
 te = load("two_elastic")
 # without the sliding surface, whose programs take ~10 s more to compile (test_one_eps_zero_is_the_swimmer
