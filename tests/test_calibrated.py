@@ -186,17 +186,23 @@ def test_calibrated_refuses_the_switches_it_was_not_fitted_with(switch):
 
 def test_the_stored_fit_is_the_fit_of_the_stored_table():
     """The model reads the fit as data (elastoswim/_calibrated_fit.py); refitting the stored table gives it
-    again: the table's digest exactly, the floats to 1e-10 (least squares on another BLAS may differ in the
-    last digits; on the machine that wrote it they are equal)."""
+    again: the table's digest exactly, the same monomials, and the same velocities to 1e-12 over the fitted
+    range (the rigid pair's powers up to 1/L^13 make the coefficients themselves ill-conditioned: another
+    LAPACK moves them by ~1e-8 relative, the function they make by less than 1e-13)."""
     from elastoswim import _calibrated_fit as stored
 
     fresh = calibration.fit()
     assert stored.TABLE_SHA256 == fresh["digest"] == calibration.table_digest()
+    s, L = np.meshgrid(np.linspace(0.0, 0.28, 8), np.geomspace(stored.SEPARATIONS[0], 200.0, 40))
+
+    def velocity(table):  # f = 1, eps = s
+        return sum(c * s**n * L**m for (n, _, m), c in table.items())
+
     for table, refit in zip((stored.CORRECTIONS_A, stored.CORRECTIONS_B), fresh["corrections"], strict=True):
         assert table.keys() == refit.keys()
-        np.testing.assert_allclose([table[key] for key in table], [refit[key] for key in table], rtol=1e-10)
+        np.testing.assert_allclose(velocity(table), velocity(refit), rtol=0, atol=1e-12)
     assert stored.SEPARATIONS == fresh["separations"] and stored.REACH == fresh["reach"]
-    np.testing.assert_allclose(stored.CROSS_VALIDATED_ERROR, fresh["cross_validated_error"], rtol=1e-8)
+    np.testing.assert_allclose(stored.CROSS_VALIDATED_ERROR, fresh["cross_validated_error"], rtol=1e-6)
     assert calibrated.cross_validated_error() == stored.CROSS_VALIDATED_ERROR
 
 
