@@ -100,7 +100,9 @@ def test_grad_under_jit_and_vmap_equals_one_by_one():
     batched = jax.jit(jax.vmap(grad))(eps, L)
     for i in range(3):
         one = grad(eps[i], L[i])
-        np.testing.assert_allclose([batched[0][i], batched[1][i]], one, rtol=1e-12)
+        # dUbar/dL (~1e-5) is a difference of O(1) velocities: batched and one by one differ in its
+        # round-off (6e-16 seen on the dependency floors), not in its digits
+        np.testing.assert_allclose([batched[0][i], batched[1][i]], one, rtol=1e-12, atol=1e-14)
 
 
 def test_hessian_with_the_direct_adjoint_and_a_clear_error_otherwise():
