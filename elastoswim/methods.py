@@ -12,22 +12,20 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Method:
-    """``name``; ``stroke``: evaluated along the stroke L(t) (False: at fixed L, the small-stroke limit);
-    ``time_steps``: integrates the ODE (False: a closed form or a quadrature over one period, whose cost
-    does not depend on a tolerance); ``summary``: one line."""
+    """``name`` (``cycle.mean_velocity``'s module docstring says what each computes); ``time_steps``:
+    integrates the ODE (False: a closed form or a quadrature over one period, whose cost does not depend
+    on a tolerance)."""
 
     name: str
-    stroke: bool
     time_steps: bool
-    summary: str
 
 
 # Cheapest first.
 REGISTRY = (
-    Method("closed", False, False, "far field and small stroke, from the forcing's moments"),
-    Method("quadrature", False, False, "the full first-reflection velocities over one period at fixed L"),
-    Method("stroke", True, False, "the same quadrature along the (leading-order) stroke L(t)"),
-    Method("ode", True, True, "the positions integrated over config.cycles periods (finite stroke)"),
+    Method("closed", time_steps=False),  # far field and small stroke, from the forcing's moments
+    Method("quadrature", time_steps=False),  # the full first-reflection velocities at fixed L
+    Method("stroke", time_steps=False),  # the same quadrature along the leading-order stroke L(t)
+    Method("ode", time_steps=True),  # the positions integrated over config.cycles periods
 )
 METHODS = tuple(method.name for method in REGISTRY)
 # The methods without time steps, cheapest first: the candidates choose_method judges against "stroke".

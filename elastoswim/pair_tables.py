@@ -126,45 +126,53 @@ def jet(coefficient: Table, radial: Poly, polar: Poly, side: int, order: int) ->
 
 
 _RIGID, _NEO_HOOKEAN = Rigid(), NeoHookean()
+_CONSISTENT = SwimmerConfig(variant="consistent")
 
 
 @dataclass(frozen=True)
 class Pair:
-    """Two spheres (``a`` behind ``b`` for ``orientation`` +1: ``z_B = z_A + s L``), the order in eps
-    (``nA + nB``), the couplings (the switches of ``SwimmerConfig``: ``from_config``) and whether to add
-    the three terms the one-elastic model omits (``completed``: derivation/two_elastic.py)."""
+    """Two spheres (``a`` behind ``b`` for ``orientation`` +1: ``z_B = z_A + s L``), the model whose order
+    in eps (``nA + nB``) and couplings (its switches) the tables keep (variant "consistent"; under
+    ``dynamics="relaxing"`` without the interaction shapes, as ``couplings.pair_monomials``), and whether
+    to add the terms the one-elastic model omits (``completed``: derivation/two_elastic.py)."""
 
     a: Material = _RIGID
     b: Material = _NEO_HOOKEAN
-    order: int = 3
     orientation: int = 1
     completed: bool = False
-    faxen: bool = True
-    deformation: bool = True
-    reflection: bool = True
-    strain: bool = True
-    sliding: bool = True
+    config: SwimmerConfig = _CONSISTENT
 
-    @classmethod
-    def from_config(cls, a: Material, b: Material, config: SwimmerConfig, orientation: int = 1) -> Pair:
-        """The pair with ``config``'s order and switches (variant "consistent"; under
-        ``dynamics="relaxing"`` without the interaction shapes, as ``couplings.pair_monomials``)."""
-        if config.variant != "consistent":
+    def __post_init__(self):
+        if self.config.variant != "consistent":
             raise ValueError(
-                f"pair tables from material records are variant 'consistent'; got {config.variant!r} "
+                f"pair tables from material records are variant 'consistent'; got {self.config.variant!r} "
                 "(variants 'paper' and 'calibrated' are the two-sphere swimmer's: couplings.velocity_monomials)"
             )
-        return cls(
-            a,
-            b,
-            order=config.order,
-            orientation=orientation,
-            faxen=config.faxen,
-            deformation=config.deformation and config.dynamics == "quasi-static",
-            reflection=config.reflection,
-            strain=config.strain,
-            sliding=config.sliding,
-        )
+
+    @property
+    def order(self) -> int:
+        return self.config.order
+
+    @property
+    def deformation(self) -> bool:
+        """The interaction shapes, quasi-static only (a relaxing B's are the relaxation's tables)."""
+        return self.config.deformation and self.config.dynamics == "quasi-static"
+
+    @property
+    def faxen(self) -> bool:
+        return self.config.faxen
+
+    @property
+    def reflection(self) -> bool:
+        return self.config.reflection
+
+    @property
+    def strain(self) -> bool:
+        return self.config.strain
+
+    @property
+    def sliding(self) -> bool:
+        return self.config.sliding
 
     def record(self, x: int) -> Material:
         return (self.a, self.b)[x]
@@ -344,7 +352,7 @@ def pair_monomials(receiver: Material, source: Material, side: int, config: Swim
         raise ValueError(
             f"pair_monomials: two Material records and side +1 or -1, got {receiver!r}, {source!r}, {side!r}"
         )
-    pair = Pair.from_config(source, receiver, config, orientation=side)  # the receiver is B
+    pair = Pair(source, receiver, orientation=side, config=config)  # the receiver is B
     forces, rates = coupling_tables(pair, 1)
     return _receiver_first(forces), _receiver_first(rates)
 
@@ -355,7 +363,7 @@ def self_monomials(material: Material, config: SwimmerConfig):
     and force (or rate)."""
     if not isinstance(material, Material):
         raise ValueError(f"self_monomials: a Material record, got {material!r}")
-    forces, rates = own_tables(Pair.from_config(Rigid(), material, config), 1)
+    forces, rates = own_tables(Pair(Rigid(), material, config=config), 1)
     return _receiver_first(forces), _receiver_first(rates)
 
 

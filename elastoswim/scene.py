@@ -638,12 +638,6 @@ def elastic_peaks(params: SceneParams, scene: Scene) -> dict[int, float]:
     return peaks
 
 
-def elastic_peak(params: SceneParams, scene: Scene) -> float:
-    """The largest peak force density of an elastic sphere (host value; ``elastic_peaks``); 0 without an
-    elastic sphere."""
-    return max(elastic_peaks(params, scene).values(), default=0.0)
-
-
 def expansion_size(params: SceneParams, scene: Scene) -> float:
     """The largest ``eps_i |f_i|`` of an elastic sphere (host value), each sphere's eps at its peak force:
     the size of the eps expansion; 0 without an elastic sphere."""
@@ -769,7 +763,6 @@ __all__ = [
     "Spring",
     "arm_stroke",
     "as_swimmer",
-    "elastic_peak",
     "elastic_peaks",
     "exact_method",
     "expansion_size",

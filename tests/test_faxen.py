@@ -52,18 +52,16 @@ def test_deformed_law_on_an_axisymmetric_quadratic_flow():
         assert es.faxen_deformed(flow, x0, delta) == pytest.approx(1.5**2 + delta, rel=1e-14)
 
 
-def _spheroid_faxen(flow, x0, a, b, nodes=24):
+def _spheroid_faxen(axial, x0, a, b, nodes=24):
     """Axial velocity of a force-free prolate spheroid (semi-axes a along z, b) centred at x0 in an
-    axisymmetric flow: Faxen's law of the spheroid, a line integral over its focal segment,
+    axisymmetric flow whose ``(v_z, Lap v_z)`` at points (N, 3) is ``axial``: Faxen's law of the spheroid,
+    a line integral over its focal segment,
     ``U = (1/2c) int_-c^c [v_z + b^2 (c^2 - xi^2)/(4 c^2) Lap v_z](x0 + xi e_z) dxi``, ``c^2 = a^2 - b^2``
     (Kim & Karrila 1991, Microhydrodynamics, ch. 3), by Gauss-Legendre quadrature."""
     c = np.sqrt(a**2 - b**2)
     xi, w = np.polynomial.legendre.leggauss(nodes)
-    lap = jax.vmap(lambda x: laplacian(lambda y: flow(y)[2:], x)[0])
-    points = x0 + c * xi[:, None] * np.array([0.0, 0.0, 1.0])
-    vz = jax.vmap(flow)(jnp.asarray(points))[:, 2]
-    integrand = np.asarray(vz) + b**2 * (1 - xi**2) / 4 * np.asarray(lap(jnp.asarray(points)))
-    return float(w @ integrand) / 2
+    vz, lap = (np.asarray(v) for v in axial(jnp.asarray(x0 + c * xi[:, None] * np.array([0.0, 0.0, 1.0]))))
+    return float(w @ (vz + b**2 * (1 - xi**2) / 4 * lap)) / 2
 
 
 def test_deformed_law_is_the_spheroids_to_first_order_in_delta():
@@ -74,14 +72,17 @@ def test_deformed_law_is_the_spheroids_to_first_order_in_delta():
     flow = lambda x: es.fluid_velocity_term(x, 1.0, 0)  # noqa: E731
     x0 = jnp.array([0.0, 0.0, 2.5])
     lap_z = lambda x: laplacian(lambda y: flow(y)[2:], x)[0]  # noqa: E731
+    # each compiled once, for every delta (op by op, nested autodiff costs ~0.1 s a call)
+    axial = jax.jit(jax.vmap(lambda x: (flow(x)[2], lap_z(x))))
+    law = jax.jit(lambda delta: es.faxen_deformed(flow, x0, delta))
     quartic = float(second_derivative(lap_z, x0, jnp.array([0.0, 0.0, 1.0])))
     deltas = np.geomspace(1e-3, 2e-2, 5)
     with_term, without = [], []
     for delta in deltas:
-        exact = _spheroid_faxen(flow, np.asarray(x0), 1 + delta, 1 - delta / 2)
-        law = float(es.faxen_deformed(flow, x0, delta))
-        with_term.append(abs(law - exact))
-        without.append(abs(law - float(c.FAXEN_P2_QUARTIC) * delta * quartic - exact))
+        exact = _spheroid_faxen(axial, np.asarray(x0), 1 + delta, 1 - delta / 2)
+        value = float(law(delta))
+        with_term.append(abs(value - exact))
+        without.append(abs(value - float(c.FAXEN_P2_QUARTIC) * delta * quartic - exact))
     assert np.polyfit(np.log(deltas), np.log(with_term), 1)[0] == pytest.approx(2.0, abs=0.1)
     assert np.polyfit(np.log(deltas), np.log(without), 1)[0] == pytest.approx(1.0, abs=0.1)
 
